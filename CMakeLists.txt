@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.25)
+project(SceneGraphFusion VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---------------------------------------------------------------------------------------------
+# Options and toolchain
+# ---------------------------------------------------------------------------------------------
+option(SGF_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SGF_WERROR "Treat warnings in project code as errors" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_program(SGF_CCACHE ccache)
+if(SGF_CCACHE)
+    set(CMAKE_C_COMPILER_LAUNCHER ${SGF_CCACHE})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${SGF_CCACHE})
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Dependencies: Debian 12 packages only (scripts/install-deps.sh), found here and nowhere else.
+# ---------------------------------------------------------------------------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
+find_package(glm REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_program(SGF_GLAD glad REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+if(SGF_BUILD_TESTS)
+    find_package(GTest REQUIRED)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# sgf_add_module(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# One module = one folder = one static library sgf_NAME in namespace sgf::NAME.
+# ---------------------------------------------------------------------------------------------
+function(sgf_warnings target)
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+    if(SGF_WERROR)
+        target_compile_options(${target} PRIVATE -Werror)
+    endif()
+endfunction()
+
+function(sgf_add_module name)
+    cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+    add_library(sgf_${name} STATIC ${ARG_SOURCES})
+    target_include_directories(sgf_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(sgf_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+    sgf_warnings(sgf_${name})
+endfunction()
+
+add_subdirectory(engine)
+add_subdirectory(ui)
+add_subdirectory(app)
+
+if(SGF_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

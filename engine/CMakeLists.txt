@@ -1,0 +1,4 @@
+# Engine modules, in dependency order (each may only use the ones above it).
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(render)

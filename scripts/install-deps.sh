@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Installs every build, test and run-time dependency of SceneGraphFusion from Debian 12 packages.
+# Idempotent: packages already present are skipped, so a second run does nothing and needs no network.
+set -euo pipefail
+
+packages=(
+    build-essential cmake ninja-build pkg-config ccache clang-format
+    libeigen3-dev          # Eigen 3.4
+    libopencv-dev          # OpenCV 4.6 (codecs, imgproc)
+    libglfw3-dev           # GLFW 3.3 (window context of the viewer)
+    libimgui-dev           # Dear ImGui 1.86
+    libstb-dev             # stb, linked by Debian's libimgui
+    libglm-dev             # GLM
+    libosmesa6-dev         # OSMesa offscreen GL (llvmpipe)
+    libgl-dev
+    python3-glad           # GL loader generator, run offline at build time
+    libtinygltf-dev        # tinygltf
+    libtorch-dev           # LibTorch 1.13 (CPU)
+    libopenblas0-pthread   # fast BLAS for LibTorch (the reference BLAS is ~8x slower)
+    libgtest-dev libgmock-dev
+    nlohmann-json3-dev
+    libcli11-dev
+    libfmt-dev
+    libgraphviz-dev graphviz
+    zlib1g-dev libpng-dev libjpeg-dev
+    xvfb xauth
+)
+
+missing=()
+for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+        missing+=("$p")
+    fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+    echo "install-deps: all ${#packages[@]} packages present"
+    exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: done"
