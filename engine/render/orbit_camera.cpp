@@ -1,0 +1,63 @@
+#include "engine/render/orbit_camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sgf::render {
+
+Pose LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
+    const Eigen::Vector3d z = (target - eye).normalized();
+    Eigen::Vector3d x = z.cross(up);
+    if (x.norm() < 1e-9) x = z.unitOrthogonal();  // looking along up: any sideways axis
+    x.normalize();
+    const Eigen::Vector3d y = z.cross(x);  // points down the screen
+    Pose pose = Pose::Identity();
+    pose.linear().col(0) = x;
+    pose.linear().col(1) = y;
+    pose.linear().col(2) = z;
+    pose.translation() = eye;
+    return pose;
+}
+
+void OrbitCamera::Orbit(double d_yaw_rad, double d_pitch_rad) {
+    constexpr double kMaxPitch = 89.0 * M_PI / 180.0;
+    yaw_rad += d_yaw_rad;
+    pitch_rad = std::clamp(pitch_rad + d_pitch_rad, -kMaxPitch, kMaxPitch);
+}
+
+void OrbitCamera::Pan(double dx, double dy) {
+    const Pose pose = CameraToWorld();
+    target += distance_m * (dx * pose.linear().col(0) + dy * pose.linear().col(1));
+}
+
+void OrbitCamera::Zoom(double factor) { distance_m = std::clamp(distance_m * factor, 1e-3, 1e4); }
+
+void OrbitCamera::Frame(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    target = 0.5 * (lo + hi);
+    const double radius = std::max(0.5 * (hi - lo).norm(), 1e-3);
+    distance_m = radius / std::sin(0.5 * vertical_fov_rad) * 1.05;
+}
+
+Eigen::Vector3d OrbitCamera::Eye() const {
+    // A frame with `up` as its third axis; yaw turns about it, pitch lifts the eye.
+    const Eigen::Vector3d u = up.normalized();
+    const Eigen::Vector3d a = u.unitOrthogonal();
+    const Eigen::Vector3d b = u.cross(a);
+    const Eigen::Vector3d horizontal = std::cos(yaw_rad) * a + std::sin(yaw_rad) * b;
+    const Eigen::Vector3d dir = std::cos(pitch_rad) * horizontal + std::sin(pitch_rad) * u;
+    return target + distance_m * dir;
+}
+
+Pose OrbitCamera::CameraToWorld() const { return LookAt(Eye(), target, up); }
+
+RenderView OrbitCamera::View(int width, int height) const {
+    RenderView view;
+    const double f = 0.5 * height / std::tan(0.5 * vertical_fov_rad);
+    view.intrinsics = {width, height, f, f, 0.5 * (width - 1), 0.5 * (height - 1)};
+    view.T_camera_to_world = CameraToWorld();
+    view.near_m = static_cast<float>(std::max(1e-3, distance_m * 0.01));
+    view.far_m = static_cast<float>(distance_m * 100.0);
+    return view;
+}
+
+}  // namespace sgf::render
