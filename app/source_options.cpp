@@ -1,0 +1,22 @@
+#include <CLI/CLI.hpp>
+
+#include "app/command.h"
+
+namespace sgf::app {
+
+void AddSourceOptions(CLI::App& command, io::SourceOptions& o) {
+    command.add_option("--stride", o.stride, "use every N-th frame")->check(CLI::PositiveNumber);
+    command.add_option("--first", o.first, "first frame index used")->check(CLI::NonNegativeNumber);
+    command.add_option("--last", o.last, "last frame index used, inclusive (-1: to the end)");
+    command.add_option("--depth-min", o.depth_min_m, "depth below this is invalid, metres");
+    command.add_option("--depth-max", o.depth_max_m,
+                       "depth beyond this is invalid, metres (0: none)");
+    command.add_flag("--skip-bad-frames", o.skip_bad_frames,
+                     "warn about and skip unreadable frames instead of failing");
+    command.add_flag("!--no-rotate-3rscan", o.rotate_3rscan,
+                     "keep 3RScan frames in their raw sideways orientation");
+    command.add_option("--tum-max-dt", o.tum_max_dt_s,
+                       "TUM association tolerance between rgb, depth and pose, seconds");
+}
+
+}  // namespace sgf::app
