@@ -1,0 +1,43 @@
+# The two commands of the README: `make demo` and `make test`. Both install what is missing.
+BUILD_DIR  ?= build
+BUILD_TYPE ?= Release
+JOBS       ?= $(shell nproc)
+SHARED     ?= ../shared
+SAMPLE     := $(SHARED)/data/7scenes-redkitchen-50
+SGFUSION   := $(BUILD_DIR)/app/sgfusion
+
+.PHONY: all deps configure build demo test screenshots format format-check clean
+
+all: build
+
+deps:
+	bash scripts/install-deps.sh
+
+configure: deps
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The main job on the built-in default (for now the real 7-Scenes sample in ../shared).
+demo: build
+	mkdir -p out/demo
+	$(SGFUSION) info $(SAMPLE)
+	$(SGFUSION) snapshot $(SAMPLE) --out out/demo/snapshot.png
+
+# Every test through CTest; a virtual X server lets the window tests run headless.
+test: build
+	cd $(BUILD_DIR) && xvfb-run -a -s "-screen 0 1280x1024x24" ctest --output-on-failure -j $(JOBS)
+
+# The README's pictures, made by the project's own commands.
+screenshots: build
+	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/demo-snapshot.png
+
+format:
+	git ls-files '*.cpp' '*.h' | xargs clang-format -i
+
+format-check:
+	git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror
+
+clean:
+	rm -rf $(BUILD_DIR) out
