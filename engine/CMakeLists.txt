@@ -2,3 +2,4 @@
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(render)
+add_subdirectory(synth)

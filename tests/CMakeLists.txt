@@ -5,7 +5,9 @@ include(GoogleTest)
 file(GLOB_RECURSE SGF_CPU_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/core/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/io/*_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/engine/synth/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
+list(FILTER SGF_CPU_TEST_SOURCES EXCLUDE REGEX "_gl_test\\.cpp$")
 file(GLOB SGF_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 list(FILTER SGF_TEST_SUPPORT_SOURCES EXCLUDE REGEX "/gl_[^/]*\\.cpp$")
 
@@ -15,13 +17,15 @@ target_link_libraries(sgf_test_support PUBLIC sgf_core sgf_io GTest::gtest
     PRIVATE opencv_core opencv_imgcodecs ZLIB::ZLIB)
 target_compile_definitions(sgf_test_support PUBLIC
     SGF_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SGF_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     SGF_SGFUSION_EXE="$<TARGET_FILE:sgfusion>")
 sgf_warnings(sgf_test_support)
 
 if(SGF_CPU_TEST_SOURCES)
     add_executable(sgf_tests ${SGF_CPU_TEST_SOURCES})
-    target_link_libraries(sgf_tests PRIVATE sgf_test_support sgf_core sgf_io GTest::gtest_main)
+    target_link_libraries(sgf_tests PRIVATE sgf_test_support sgf_core sgf_io sgf_synth
+        GTest::gtest_main)
     sgf_warnings(sgf_tests)
     add_dependencies(sgf_tests sgfusion)
     gtest_discover_tests(sgf_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
@@ -29,11 +33,12 @@ endif()
 
 file(GLOB_RECURSE SGF_GL_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/render/*_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/engine/synth/*_gl_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/ui/*_test.cpp)
 if(SGF_GL_TEST_SOURCES)
     add_executable(sgf_gl_tests ${SGF_GL_TEST_SOURCES}
         ${CMAKE_CURRENT_SOURCE_DIR}/support/gl_fixture.cpp)
-    target_link_libraries(sgf_gl_tests PRIVATE sgf_test_support sgf_render sgf_ui sgf_io
+    target_link_libraries(sgf_gl_tests PRIVATE sgf_test_support sgf_render sgf_synth sgf_ui sgf_io
         GTest::gtest_main)
     sgf_warnings(sgf_gl_tests)
     gtest_discover_tests(sgf_gl_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gl)

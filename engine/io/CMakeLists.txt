@@ -3,6 +3,7 @@ sgf_add_module(io
         frame_source.cpp
         frame_files.cpp
         image_io.cpp
+        label_set.cpp
         text_parse.cpp
         rscan_reader.cpp
         scannet_folder_reader.cpp
