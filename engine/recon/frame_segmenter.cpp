@@ -1,0 +1,164 @@
+#include "engine/recon/frame_segmenter.h"
+
+#include <cmath>
+
+namespace sgf::recon {
+
+namespace {
+
+constexpr int kDx4[4] = {1, -1, 0, 0};
+constexpr int kDy4[4] = {0, 0, 1, -1};
+constexpr int kDx8[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDy8[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+
+}  // namespace
+
+int FrameSegmenter::Segment(const FrameGeometry& g, Image<int>* labels) {
+    SGF_ASSERT(params_.min_region_px >= 1 && params_.edge_fill_iterations >= 0);
+    ComputeEdges(g);
+    const int regions = GrowRegions(g, labels);
+    FillEdges(g, labels);
+    return regions;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Edges
+// ---------------------------------------------------------------------------------------------
+
+// With normals facing the camera, a neighbour in front of the tangent plane ((v_j - v_i).n_i > 0)
+// lies on a concave fold (floor meeting a wall, an object standing on a table): such folds are
+// boundaries as soon as the normals differ. Convex folds (box edges, seen from outside) bound
+// parts of one object and are only cut below convex_normal_dot_min.
+void FrameSegmenter::ComputeEdges(const FrameGeometry& g) {
+    const int w = g.width(), h = g.height();
+    if (edges_.width() != w || edges_.height() != h) edges_ = Image<std::uint8_t>(w, h);
+    const float dot_min = g.level <= 1 ? params_.normal_dot_min_fine : params_.normal_dot_min;
+    const int nn = params_.eight_connected ? 8 : 4;
+    const int* ddx = params_.eight_connected ? kDx8 : kDx4;
+    const int* ddy = params_.eight_connected ? kDy8 : kDy4;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * w + x;
+            std::uint8_t edge = 1;
+            if (g.Usable(i)) {
+                edge = 0;
+                const float zi = g.depth_m.data()[i];
+                const Eigen::Vector3f& vi = g.vertex_camera.data()[i];
+                const Eigen::Vector3f& ni = g.normal_camera.data()[i];
+                const float plane_tol = params_.plane_dist_rel * zi * zi;
+                const float concave_tol = params_.concavity_tolerance_rel * zi;
+                for (int k = 0; k < nn && !edge; ++k) {
+                    const int xj = x + ddx[k], yj = y + ddy[k];
+                    if (xj < 0 || yj < 0 || xj >= w || yj >= h) continue;
+                    const std::size_t j = static_cast<std::size_t>(yj) * w + xj;
+                    const float zj = g.depth_m.data()[j];
+                    if (zj <= 0.0f) continue;
+                    if (std::abs(zj - zi) > params_.depth_jump_rel * zi) {
+                        edge = 1;
+                        break;
+                    }
+                    const float d = (g.vertex_camera.data()[j] - vi).dot(ni);
+                    if (std::abs(d) > plane_tol) {
+                        edge = 1;
+                        break;
+                    }
+                    const Eigen::Vector3f& nj = g.normal_camera.data()[j];
+                    if (nj.squaredNorm() == 0.0f) continue;
+                    const float dot = ni.dot(nj);
+                    edge = d > concave_tol ? dot < dot_min : dot < params_.convex_normal_dot_min;
+                }
+            }
+            edges_.data()[i] = edge;
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Regions
+// ---------------------------------------------------------------------------------------------
+
+int FrameSegmenter::GrowRegions(const FrameGeometry& g, Image<int>* labels) {
+    const int w = g.width(), h = g.height();
+    if (labels->width() != w || labels->height() != h) *labels = Image<int>(w, h);
+    std::fill(labels->pixels().begin(), labels->pixels().end(), 0);
+    const int nn = params_.eight_connected ? 8 : 4;
+    const int* ddx = params_.eight_connected ? kDx8 : kDx4;
+    const int* ddy = params_.eight_connected ? kDy8 : kDy4;
+    int* lab = labels->data();
+    const std::uint8_t* edge = edges_.data();
+    region_sizes_.assign(1, 0);
+    int next = 1;
+    for (int seed = 0; seed < w * h; ++seed) {
+        if (edge[seed] || lab[seed] != 0) continue;
+        int size = 0;
+        stack_.clear();
+        stack_.push_back(seed);
+        lab[seed] = next;
+        while (!stack_.empty()) {
+            const int p = stack_.back();
+            stack_.pop_back();
+            ++size;
+            const int px = p % w, py = p / w;
+            for (int k = 0; k < nn; ++k) {
+                const int qx = px + ddx[k], qy = py + ddy[k];
+                if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+                const int q = qy * w + qx;
+                if (edge[q] || lab[q] != 0) continue;
+                lab[q] = next;
+                stack_.push_back(q);
+            }
+        }
+        region_sizes_.push_back(size);
+        ++next;
+    }
+    // Relabel: small regions become 0, the others 1..N in order of discovery.
+    remap_.assign(region_sizes_.size(), 0);
+    int kept = 0;
+    for (std::size_t r = 1; r < region_sizes_.size(); ++r) {
+        if (region_sizes_[r] >= params_.min_region_px) {
+            remap_[r] = ++kept;
+            region_sizes_[static_cast<std::size_t>(kept)] = region_sizes_[r];
+        }
+    }
+    region_sizes_.resize(static_cast<std::size_t>(kept) + 1);
+    for (int i = 0; i < w * h; ++i) lab[i] = remap_[static_cast<std::size_t>(lab[i])];
+    return kept;
+}
+
+// Edge pixels would otherwise leave a gap of unlabelled surfels along every boundary. Each pass
+// gives an edge pixel the region of the adjacent labelled pixel nearest in depth (within the
+// depth-jump tolerance), reading the previous pass so regions grow by one pixel per pass.
+void FrameSegmenter::FillEdges(const FrameGeometry& g, Image<int>* labels) {
+    const int w = g.width(), h = g.height();
+    int* lab = labels->data();
+    const float* depth = g.depth_m.data();
+    for (int it = 0; it < params_.edge_fill_iterations; ++it) {
+        scratch_ = *labels;
+        const int* prev = scratch_.data();
+        int changed = 0;
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                const int i = y * w + x;
+                if (!edges_.data()[i] || prev[i] != 0 || depth[i] <= 0.0f) continue;
+                const float tol = params_.depth_jump_rel * depth[i];
+                float best = tol;
+                int best_label = 0;
+                for (int k = 0; k < 4; ++k) {
+                    const int xj = x + kDx4[k], yj = y + kDy4[k];
+                    if (xj < 0 || yj < 0 || xj >= w || yj >= h) continue;
+                    const int j = yj * w + xj;
+                    const float dz = std::abs(depth[j] - depth[i]);
+                    if (prev[j] != 0 && dz <= best) best = dz, best_label = prev[j];
+                }
+                if (best_label != 0) {
+                    lab[i] = best_label;
+                    ++region_sizes_[static_cast<std::size_t>(best_label)];
+                    ++changed;
+                }
+            }
+        }
+        if (changed == 0) break;
+    }
+}
+
+}  // namespace sgf::recon

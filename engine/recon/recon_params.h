@@ -1,0 +1,77 @@
+#pragma once
+/// Every threshold of the incremental reconstruction and segmentation (InSeg). Defaults and their
+/// sources are documented in docs/PIPELINE.md.
+
+namespace sgf::recon {
+
+/// Depth pyramid and per-pixel geometry (vertex and normal maps) at the working level.
+struct PyramidParams {
+    int working_level = 2;               ///< pyramid level used for everything, >= 0 (2: 640->160)
+    float downsample_depth_rel = 0.03f;  ///< children within this share of the median depth are
+                                         ///< averaged into the parent, (0,1]
+    bool bilateral_filter = false;       ///< bilateral filter on the working-level depth
+    float bilateral_sigma_px = 1.5f;     ///< spatial sigma of the bilateral filter, working pixels
+    float bilateral_sigma_m = 0.03f;     ///< range sigma of the bilateral filter, metres
+    int normal_radius_px = 2;            ///< normals fit a plane over (2r+1)^2 working pixels, >= 1
+    float normal_depth_rel = 0.05f;      ///< window pixels further than this share of the centre
+                                         ///< depth are left out of the normal fit, (0,1]
+    int normal_min_samples = 6;          ///< fewer valid window pixels: no normal, >= 3
+    float depth_min_m = 0.1f;            ///< working-level depth below this is invalid, metres
+    float depth_max_m = 5.0f;            ///< working-level depth beyond this is invalid, metres
+};
+
+/// Geometric frame segmentation: edges, region growing, small-region removal.
+struct SegmentationParams {
+    float normal_dot_min = 0.98f;            ///< concave edge below this normal dot product, [-1,1]
+    float normal_dot_min_fine = 0.99f;       ///< the same at working levels 0 and 1, [-1,1]
+    float convex_normal_dot_min = 0.95f;     ///< convex edge below this normal dot product; -1 =
+                                             ///< convex corners never cut, [-1,1]
+    float concavity_tolerance_rel = 0.002f;  ///< a neighbour counts as concave only when it lies
+                                             ///< this share of the depth in front of the tangent
+                                             ///< plane (noise margin), >= 0
+    float plane_dist_rel = 0.01f;  ///< depth edge when a neighbour is further than this times z^2
+                                   ///< (z in metres) from the tangent plane, 1/m, > 0
+    float depth_jump_rel = 0.1f;   ///< depth edge when neighbouring depths differ by more than
+                                   ///< this share, (0,1]
+    bool eight_connected = false;  ///< region growing over 8 neighbours instead of 4
+    int min_region_px = 10;        ///< smaller regions are unlabelled (0), working pixels, >= 1
+    int edge_fill_iterations = 2;  ///< edge pixels join the best adjacent region this many
+                                   ///< pixels deep, >= 0
+};
+
+/// Projective association and surfel fusion.
+struct FusionParams {
+    int index_map_scale = 4;             ///< index map resolution / working resolution, >= 1
+    float assoc_depth_rel = 0.03f;       ///< association window: |z_surfel - z_pixel| < this * z +
+                                         ///< assoc_depth_abs_m, (0,1]
+    float assoc_depth_abs_m = 0.01f;     ///< constant part of the association window, metres
+    float assoc_normal_dot_min = 0.26f;  ///< association needs normal dot above this
+                                         ///< (cos 75 deg), [-1,1]
+    float confidence_max = 100.0f;       ///< confidence stops growing here, > stable_confidence
+    float stable_confidence = 2.0f;      ///< surfels become stable at this confidence
+                                         ///< (observations), > 0
+    int unstable_timeout_frames = 30;    ///< unstable surfels unseen this long are removed, >= 1
+    float radius_scale = 0.71f;          ///< new surfel radius = this * z / f / max(cos, 0.3), > 0
+};
+
+/// Label propagation from frame regions to global segments, and merging.
+struct PropagationParams {
+    float overlap_ratio_min = 0.3f;      ///< a region takes a global label covering at least this
+                                         ///< share of its associated pixels, (0,1]
+    int overlap_px_min = 4;              ///< ... and at least this many pixels, >= 1
+    float merge_ratio_min = 0.3f;        ///< a second label covering this share of a region's
+                                         ///< associated pixels counts as overlapping it, (0,1]
+    int merge_confidence = 3;            ///< labels overlapping one region in this many frames
+                                         ///< merge, >= 1
+    float label_confidence_max = 10.0f;  ///< label confidence stops growing here, >= 1
+};
+
+/// All parameters of InSeg.
+struct ReconParams {
+    PyramidParams pyramid;
+    SegmentationParams segmentation;
+    FusionParams fusion;
+    PropagationParams propagation;
+};
+
+}  // namespace sgf::recon
