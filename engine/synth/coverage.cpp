@@ -1,0 +1,152 @@
+#include "engine/synth/coverage.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/io/label_set.h"
+#include "engine/synth/random.h"
+#include "engine/synth/trajectory.h"
+
+namespace sgf::synth {
+namespace {
+
+struct Triangle {
+    Eigen::Vector3f a, b, c, normal;
+    float area = 0.0f;
+};
+
+std::vector<Triangle> Triangles(const SceneObject& object) {
+    std::vector<Triangle> out;
+    for (const ObjectPart& part : object.parts) {
+        const render::Mesh& m = part.mesh;
+        const bool has_normals = m.normals.size() == m.positions.size();
+        for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+            const std::uint32_t i = m.indices[t], j = m.indices[t + 1], k = m.indices[t + 2];
+            Triangle tri{m.positions[i], m.positions[j], m.positions[k], {}, 0.0f};
+            const Eigen::Vector3f n = (tri.b - tri.a).cross(tri.c - tri.a);
+            tri.area = 0.5f * n.norm();
+            if (tri.area <= 1e-10f) continue;
+            tri.normal = n.normalized();
+            // Winding may be either way; the mesh's own normals say which side is out.
+            if (has_normals && tri.normal.dot(m.normals[i] + m.normals[j] + m.normals[k]) < 0.0f) {
+                tri.normal = -tri.normal;
+            }
+            out.push_back(tri);
+        }
+    }
+    return out;
+}
+
+bool InsideOtherObject(const Scene& scene, std::size_t self, const Eigen::Vector3f& q) {
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        if (i == self) continue;
+        const SceneObject& o = scene.objects[i];
+        if (o.bounds.isEmpty()) continue;
+        const bool structural = o.class_id == io::kWallClass || o.class_id == io::kFloorClass;
+        if (structural && o.bounds.sizes().minCoeff() > 0.5f) continue;  // not a thin slab
+        if (o.bounds.contains(q)) return true;
+    }
+    return false;
+}
+
+// Whether any camera of the trajectory could see the sample's side of the surface.
+bool CouldBeVisible(const Scene& scene, const CoverageParams& params, std::size_t self,
+                    const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
+    if (n.z() < -0.7f && p.z() < params.min_camera_height_m) return false;
+    if (n.z() > 0.7f && p.z() > params.max_camera_height_m) return false;
+    const Eigen::Vector3f q = p + params.contact_offset_m * n;
+    if (q.z() < 0.0f || q.z() > scene.wall_height_m) return false;
+    if (!PointInPolygon(scene.floor_polygon, q.head<2>())) return false;
+    return !InsideOtherObject(scene, self, q);
+}
+
+}  // namespace
+
+std::vector<SurfaceSample> SampleVisibleSurface(const Scene& scene, const CoverageParams& params,
+                                                std::uint64_t seed, std::vector<int>* per_object) {
+    Rng rng(seed);
+    std::vector<SurfaceSample> samples;
+    if (per_object) per_object->assign(scene.objects.size(), 0);
+    for (std::size_t oi = 0; oi < scene.objects.size(); ++oi) {
+        const std::vector<Triangle> tris = Triangles(scene.objects[oi]);
+        if (tris.empty()) continue;
+        std::vector<float> cdf;
+        float total = 0.0f;
+        for (const Triangle& t : tris) cdf.push_back(total += t.area);
+        const int n = std::clamp(static_cast<int>(std::lround(total * params.samples_per_m2)),
+                                 params.min_samples, params.max_samples);
+        for (int s = 0; s < n; ++s) {
+            const float pick = static_cast<float>(rng.Uniform()) * total;
+            const std::size_t ti = std::min<std::size_t>(
+                std::lower_bound(cdf.begin(), cdf.end(), pick) - cdf.begin(), tris.size() - 1);
+            const Triangle& t = tris[ti];
+            float u = static_cast<float>(rng.Uniform()), v = static_cast<float>(rng.Uniform());
+            if (u + v > 1.0f) {
+                u = 1.0f - u;
+                v = 1.0f - v;
+            }
+            const Eigen::Vector3f p = t.a + u * (t.b - t.a) + v * (t.c - t.a);
+            if (!CouldBeVisible(scene, params, oi, p, t.normal)) continue;
+            samples.push_back({p, t.normal, static_cast<std::uint32_t>(oi)});
+            if (per_object) ++(*per_object)[oi];
+        }
+    }
+    return samples;
+}
+
+CoverageCounter::CoverageCounter(const Scene& scene, const CoverageParams& params,
+                                 std::uint64_t seed)
+    : scene_(scene), params_(params) {
+    std::vector<int> counts;
+    unobserved_ = SampleVisibleSurface(scene, params, seed, &counts);
+    for (std::size_t oi = 0; oi < scene.objects.size(); ++oi) {
+        ObjectCoverage entry;
+        entry.id = scene.objects[oi].id;
+        entry.class_id = scene.objects[oi].class_id;
+        entry.samples = counts[oi];
+        report_.push_back(entry);
+    }
+}
+
+void CoverageCounter::AddFrame(const CameraIntrinsics& k, const Pose& T_camera_to_world,
+                               const DepthImage& depth_m, const IdImage& ids, float max_range_m) {
+    SGF_ASSERT(depth_m.width() == k.width && depth_m.height() == k.height);
+    SGF_ASSERT(ids.width() == k.width && ids.height() == k.height);
+    const Eigen::Matrix4f T = T_camera_to_world.inverse().matrix().cast<float>();
+    const Eigen::Matrix3f R = T.topLeftCorner<3, 3>();
+    const Eigen::Vector3f t = T.topRightCorner<3, 1>();
+    const float fx = static_cast<float>(k.fx), fy = static_cast<float>(k.fy);
+    const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < unobserved_.size(); ++i) {
+        const SurfaceSample& s = unobserved_[i];
+        const Eigen::Vector3f pc = R * s.position + t;
+        bool seen = false;
+        if (pc.z() > 0.05f && pc.z() <= max_range_m) {
+            const int u = static_cast<int>(std::lround(fx * pc.x() / pc.z() + cx));
+            const int v = static_cast<int>(std::lround(fy * pc.y() / pc.z() + cy));
+            if (u >= 0 && v >= 0 && u < k.width && v < k.height) {
+                const float tol = params_.depth_tolerance_m + params_.depth_tolerance_rel * pc.z();
+                seen = std::abs(depth_m.at(u, v) - pc.z()) < tol &&
+                       ids.at(u, v) == scene_.objects[s.object_index].id;
+            }
+        }
+        if (seen) {
+            ++report_[s.object_index].observed;
+        } else {
+            unobserved_[kept++] = s;
+        }
+    }
+    unobserved_.resize(kept);
+}
+
+std::vector<ObjectCoverage> CoverageCounter::Report() const { return report_; }
+
+double MeanCoverage(const std::vector<ObjectCoverage>& coverage) {
+    if (coverage.empty()) return 0.0;
+    double sum = 0.0;
+    for (const ObjectCoverage& c : coverage) sum += c.Fraction();
+    return sum / static_cast<double>(coverage.size());
+}
+
+}  // namespace sgf::synth

@@ -1,0 +1,74 @@
+#pragma once
+/// How much of each object's visible surface a trajectory observed. Points are sampled on each
+/// object's triangles (area-weighted); samples that no camera can see are left out: those whose
+/// normal points into another object's box, out of the room, or away from every camera height
+/// (undersides below the lowest camera, tops above the highest). A sample is observed when it
+/// projects into a frame, in range, where the rendered depth matches its depth and the id buffer
+/// shows its object.
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/camera.h"
+#include "engine/core/image.h"
+#include "engine/synth/scene.h"
+
+namespace sgf::synth {
+
+/// Sampling and matching tolerances.
+struct CoverageParams {
+    float samples_per_m2 = 300.0f;      ///< surface samples per square metre
+    int min_samples = 30;               ///< per object (small objects), count
+    int max_samples = 3000;             ///< per object (walls, floor), count
+    float contact_offset_m = 0.05f;     ///< probe distance along the normal for contacts, metres
+    float depth_tolerance_m = 0.01f;    ///< depth match: |z - rendered| < tol + rel * z, metres
+    float depth_tolerance_rel = 0.01f;  ///< fraction of z
+    float min_camera_height_m = 1.0f;   ///< camera height range of the trajectory, metres
+    float max_camera_height_m = 1.8f;
+};
+
+/// A point on an object's surface that some camera of the trajectory could see.
+struct SurfaceSample {
+    Eigen::Vector3f position;    ///< world, metres
+    Eigen::Vector3f normal;      ///< outward unit normal
+    std::uint32_t object_index;  ///< into Scene::objects
+};
+
+/// Area-weighted samples of every object's visible surface (see the file comment), and in
+/// `per_object` (when given) their count per object.
+std::vector<SurfaceSample> SampleVisibleSurface(const Scene& scene, const CoverageParams& params,
+                                                std::uint64_t seed,
+                                                std::vector<int>* per_object = nullptr);
+
+/// Coverage of one object.
+struct ObjectCoverage {
+    std::uint32_t id = 0;
+    int class_id = 0;
+    int samples = 0;   ///< samples on its visible surface
+    int observed = 0;  ///< of those, seen in at least one frame
+    /// observed / samples, or 1 when the object has no visible surface.
+    double Fraction() const { return samples > 0 ? static_cast<double>(observed) / samples : 1.0; }
+};
+
+/// Accumulates observations frame by frame.
+class CoverageCounter {
+public:
+    CoverageCounter(const Scene& scene, const CoverageParams& params, std::uint64_t seed);
+    /// Marks the samples seen in one rendered frame: `depth_m` (metres, 0 = nothing) and `ids`
+    /// of the view `T_camera_to_world` with `intrinsics`; farther than `max_range_m` is unseen.
+    void AddFrame(const CameraIntrinsics& intrinsics, const Pose& T_camera_to_world,
+                  const DepthImage& depth_m, const IdImage& ids, float max_range_m);
+    /// One entry per scene object, in scene order.
+    std::vector<ObjectCoverage> Report() const;
+
+private:
+    const Scene& scene_;
+    CoverageParams params_;
+    std::vector<SurfaceSample> unobserved_;  // shrinks as samples are seen
+    std::vector<ObjectCoverage> report_;
+};
+
+/// Mean of ObjectCoverage::Fraction over `coverage` (0 when empty).
+double MeanCoverage(const std::vector<ObjectCoverage>& coverage);
+
+}  // namespace sgf::synth

@@ -1,0 +1,172 @@
+#include "engine/synth/dataset_writer.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "engine/core/error.h"
+#include "engine/io/image_io.h"
+#include "engine/synth/gt_files.h"
+#include "engine/synth/jpeg_encoder.h"
+#include "engine/synth/random.h"
+
+namespace sgf::synth {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Where the ceiling would be: a light neutral grey, with no depth and no id.
+constexpr Rgb8 kBackground = {182, 180, 176};
+
+void MakeDirs(const fs::path& path) {
+    std::error_code ec;
+    fs::create_directories(path, ec);
+    if (ec) throw OutputError(path.string(), "cannot create folder: " + ec.message());
+}
+
+std::string MatrixText(const Eigen::Matrix4d& m) {
+    std::string text;
+    char buf[64];
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            std::snprintf(buf, sizeof(buf), c ? " %.9f" : "%.9f", m(r, c) == 0.0 ? 0.0 : m(r, c));
+            text += buf;
+        }
+        text += "\n";
+    }
+    return text;
+}
+
+Eigen::Matrix4d IntrinsicMatrix(const CameraIntrinsics& k) {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<3, 3>() = k.K();
+    return m;
+}
+
+Image<std::uint16_t> InstanceImage(const IdImage& ids) {
+    Image<std::uint16_t> out(ids.width(), ids.height());
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        out.data()[i] = static_cast<std::uint16_t>(std::min<std::uint32_t>(ids.data()[i], 65535));
+    }
+    return out;
+}
+
+fs::path FramePath(const fs::path& dir, int frame, const char* ext) {
+    return dir / (std::to_string(frame) + ext);
+}
+
+// The frame loop: render, measure, write. Returns the coverage of the trajectory.
+std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams& params,
+                                        const SceneIdentity& identity, const fs::path& root,
+                                        const std::vector<Pose>& poses, render::Mesh mesh,
+                                        render::Renderer& renderer, const FrameProgress& progress) {
+    const CameraIntrinsics k = KinectIntrinsics(params.width, params.height);
+    KinectSensor sensor(params.sensor, k, Rng(identity.scene_seed).Fork(12).NextU64());
+    CoverageParams coverage_params = params.coverage;
+    coverage_params.min_camera_height_m = params.trajectory.min_height_m;
+    coverage_params.max_camera_height_m = params.trajectory.max_height_m;
+    CoverageCounter coverage(scene, coverage_params, Rng(identity.scene_seed).Fork(13).NextU64());
+    const float coverage_range =
+        params.sensor.clean ? std::numeric_limits<float>::infinity() : params.sensor.max_range_m;
+    mesh.normals.clear();  // lighting is baked; the renderer draws unshaded
+    const int frames = static_cast<int>(poses.size());
+    for (int f = 0; f < frames; ++f) {
+        render::RenderView view;
+        view.intrinsics = k;
+        view.T_camera_to_world = poses[f];
+        view.near_m = 0.05f;
+        view.far_m = 50.0f;
+        renderer.BeginFrame(view, kBackground);
+        renderer.Draw(mesh, {.shaded = false});
+        const DepthImage depth = renderer.ReadDepth();
+        const IdImage ids = renderer.ReadIds();
+        const ColorImage color = sensor.MeasureColor(renderer.ReadColor());
+        coverage.AddFrame(k, poses[f], depth, ids, coverage_range);
+        io::WriteFileAtomic(FramePath(root / "color", f, ".jpg").string(),
+                            EncodeJpeg(color, params.jpeg_quality));
+        io::WritePng16(FramePath(root / "depth", f, ".png").string(), sensor.MeasureDepth(depth));
+        io::WritePng16(FramePath(root / "gt" / "instance", f, ".png").string(), InstanceImage(ids));
+        io::WriteFileAtomic(FramePath(root / "pose", f, ".txt").string(),
+                            MatrixText(poses[f].matrix()));
+        sensor.Advance(1.0 / params.trajectory.fps);
+        if (progress) progress(f + 1, frames);
+    }
+    return coverage.Report();
+}
+
+}  // namespace
+
+CameraIntrinsics KinectIntrinsics(int width, int height) {
+    SGF_ASSERT(width > 0 && height > 0);
+    const double f = 525.0 * width / 640.0;
+    return {width, height, f, f, 0.5 * (width - 1), 0.5 * (height - 1)};
+}
+
+std::uint64_t SceneSeed(std::uint64_t dataset_seed, int index) {
+    return Rng(dataset_seed).Fork(static_cast<std::uint64_t>(index) + 1).NextU64();
+}
+
+std::string SceneFolderName(int index) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "scene_%04d", index);
+    return buf;
+}
+
+bool IsFinishedScene(const std::string& folder) {
+    std::error_code ec;
+    return fs::is_regular_file(fs::path(folder) / "scene.json", ec);
+}
+
+SceneWriteResult WriteSceneFolder(const Scene& scene, const CaptureParams& params,
+                                  const SceneIdentity& identity, const std::string& folder,
+                                  render::Renderer* renderer, const FrameProgress& progress) {
+    const int frames = params.trajectory.frames;
+    SGF_ASSERT_MSG(frames == 0 || renderer, "frames need a renderer");
+    const fs::path final_path(folder);
+    const fs::path parent = final_path.has_parent_path() ? final_path.parent_path() : ".";
+    std::string tmp_name = ".";  // appended piecewise: GCC 12 flags "." + s (-Wrestrict)
+    tmp_name += final_path.filename().string();
+    tmp_name += ".partial";
+    const fs::path tmp = parent / tmp_name;
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    if (ec) throw OutputError(tmp.string(), "cannot remove stale folder: " + ec.message());
+    MakeDirs(tmp / "gt");
+    if (frames > 0) {
+        for (const char* sub : {"color", "depth", "pose", "intrinsic", "gt/instance"}) {
+            MakeDirs(tmp / sub);
+        }
+    }
+
+    const CameraIntrinsics k = KinectIntrinsics(params.width, params.height);
+    if (frames > 0) {
+        const std::string K = MatrixText(IntrinsicMatrix(k));
+        io::WriteFileAtomic((tmp / "intrinsic" / "intrinsic_depth.txt").string(), K);
+        io::WriteFileAtomic((tmp / "intrinsic" / "intrinsic_color.txt").string(), K);
+    }
+    render::Mesh lit = BakeLighting(scene, params.lighting);
+    io::WriteFileAtomic((tmp / "gt" / "mesh.ply").string(), EncodeLabelledPly(scene, lit));
+    io::WriteFileAtomic((tmp / "gt" / "objects.json").string(), ObjectsJson(scene, identity.scan));
+    io::WriteFileAtomic((tmp / "gt" / "relationships.json").string(),
+                        RelationshipsJson(scene, identity.scan));
+
+    SceneWriteResult result;
+    if (frames > 0) {
+        const auto start = std::chrono::steady_clock::now();
+        result.poses = GenerateTrajectory(scene, params.trajectory,
+                                          Rng(identity.scene_seed).Fork(11).NextU64());
+        result.coverage = WriteFrames(scene, params, identity, tmp, result.poses, std::move(lit),
+                                      *renderer, progress);
+        result.frames = static_cast<int>(result.poses.size());
+        result.frame_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    io::WriteFileAtomic((tmp / "scene.json").string(),
+                        SceneJson(scene, params, identity, k, result.frames, result.coverage));
+    fs::rename(tmp, final_path, ec);
+    if (ec) throw OutputError(final_path.string(), "cannot rename finished scene: " + ec.message());
+    return result;
+}
+
+}  // namespace sgf::synth

@@ -1,0 +1,322 @@
+#include "engine/synth/path_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+
+#include "engine/io/label_set.h"
+
+namespace sgf::synth {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr int kMaxWaypoints = 8;
+
+// ---------------------------------------------------------------------------------------------
+// Free-space grid
+// ---------------------------------------------------------------------------------------------
+
+struct Grid {
+    Eigen::Vector2f origin;  // centre of cell (0, 0)
+    float cell = 0.1f;
+    int nx = 0, ny = 0;
+    std::vector<char> free;
+    std::vector<float> clearance_m;  // to the nearest blocked cell (free cells only)
+
+    int Size() const { return nx * ny; }
+    Eigen::Vector2d Center(int i) const {
+        return Eigen::Vector2d(origin.x() + cell * static_cast<float>(i % nx),
+                               origin.y() + cell * static_cast<float>(i / nx));
+    }
+};
+
+bool BlockedAt(const Scene& scene, const TrajectoryParams& params, const Eigen::Vector2f& p,
+               float clearance) {
+    if (!PointInPolygon(scene.floor_polygon, p)) return true;
+    if (DistanceToPolygonEdges(scene.floor_polygon, p) < clearance) return true;
+    // Walls are the polygon's edges; obstacles are what a person walks around: anything
+    // reaching above the ankles and below the camera's highest point.
+    const float z_hi = params.max_height_m + clearance;
+    for (const SceneObject& o : scene.objects) {
+        if (o.class_id == io::kFloorClass || o.class_id == io::kWallClass) continue;
+        const Eigen::AlignedBox3f& b = o.bounds;
+        if (b.isEmpty() || b.max().z() < params.obstacle_min_height_m || b.min().z() > z_hi) {
+            continue;
+        }
+        if (p.x() > b.min().x() - clearance && p.x() < b.max().x() + clearance &&
+            p.y() > b.min().y() - clearance && p.y() < b.max().y() + clearance) {
+            return true;
+        }
+    }
+    return false;
+}
+
+// Two-pass chamfer distance to the nearest blocked cell, metres.
+void ComputeClearance(Grid& g) {
+    g.clearance_m.assign(g.Size(), kInf);
+    for (int i = 0; i < g.Size(); ++i) {
+        if (!g.free[i]) g.clearance_m[i] = 0.0f;
+    }
+    const float d1 = g.cell, d2 = g.cell * std::sqrt(2.0f);
+    auto relax = [&](int x, int y, int dx, int dy, float d) {
+        const int qx = x + dx, qy = y + dy;
+        float& c = g.clearance_m[y * g.nx + x];
+        if (qx < 0 || qy < 0 || qx >= g.nx || qy >= g.ny) {
+            c = std::min(c, d);  // outside the grid is blocked
+            return;
+        }
+        c = std::min(c, g.clearance_m[qy * g.nx + qx] + d);
+    };
+    for (int y = 0; y < g.ny; ++y) {
+        for (int x = 0; x < g.nx; ++x) {
+            relax(x, y, -1, 0, d1);
+            relax(x, y, 0, -1, d1);
+            relax(x, y, -1, -1, d2);
+            relax(x, y, 1, -1, d2);
+        }
+    }
+    for (int y = g.ny - 1; y >= 0; --y) {
+        for (int x = g.nx - 1; x >= 0; --x) {
+            relax(x, y, 1, 0, d1);
+            relax(x, y, 0, 1, d1);
+            relax(x, y, 1, 1, d2);
+            relax(x, y, -1, 1, d2);
+        }
+    }
+}
+
+Grid BuildGrid(const Scene& scene, const TrajectoryParams& params, float clearance) {
+    Grid g;
+    g.cell = params.grid_cell_m;
+    Eigen::Vector2f lo(kInf, kInf), hi(-kInf, -kInf);
+    for (const Eigen::Vector2f& p : scene.floor_polygon) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    g.origin = lo + Eigen::Vector2f::Constant(0.5f * g.cell);
+    g.nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / g.cell)));
+    g.ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / g.cell)));
+    g.free.assign(g.Size(), 0);
+    for (int i = 0; i < g.Size(); ++i) {
+        g.free[i] = BlockedAt(scene, params, g.Center(i).cast<float>(), clearance) ? 0 : 1;
+    }
+    ComputeClearance(g);
+    return g;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Shortest paths and waypoints
+// ---------------------------------------------------------------------------------------------
+
+struct ShortestPaths {
+    std::vector<float> dist;
+    std::vector<int> parent;
+};
+
+ShortestPaths Dijkstra(const Grid& g, int source) {
+    ShortestPaths sp{std::vector<float>(g.Size(), kInf), std::vector<int>(g.Size(), -1)};
+    using Item = std::pair<float, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    sp.dist[source] = 0.0f;
+    queue.push({0.0f, source});
+    while (!queue.empty()) {
+        const auto [d, i] = queue.top();
+        queue.pop();
+        if (d > sp.dist[i]) continue;
+        const int x = i % g.nx, y = i / g.nx;
+        for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int qx = x + dx, qy = y + dy;
+                if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= g.nx || qy >= g.ny) continue;
+                const int q = qy * g.nx + qx;
+                if (!g.free[q]) continue;
+                // Diagonal moves must not cut a blocked corner.
+                if (dx != 0 && dy != 0 && (!g.free[y * g.nx + qx] || !g.free[qy * g.nx + x])) {
+                    continue;
+                }
+                const float nd = d + g.cell * (dx != 0 && dy != 0 ? 1.41421356f : 1.0f);
+                if (nd < sp.dist[q]) {
+                    sp.dist[q] = nd;
+                    sp.parent[q] = i;
+                    queue.push({nd, q});
+                }
+            }
+        }
+    }
+    return sp;
+}
+
+// Spreads waypoints over the start cell's reachable area: farthest-point sampling, favouring
+// cells with room around them.
+std::vector<int> SpreadWaypoints(const Grid& g, const ShortestPaths& from_start, int start) {
+    std::vector<int> chosen = {start};
+    std::vector<float> nearest(g.Size(), kInf);
+    for (int k = 1; k < kMaxWaypoints; ++k) {
+        const Eigen::Vector2d last = g.Center(chosen.back());
+        int best = -1;
+        double best_score = 0.0;
+        for (int i = 0; i < g.Size(); ++i) {
+            if (from_start.dist[i] == kInf) continue;
+            nearest[i] = std::min(nearest[i], static_cast<float>((g.Center(i) - last).norm()));
+            const double score = nearest[i] * std::min(1.0f, g.clearance_m[i] / 0.7f);
+            if (score > best_score) {
+                best_score = score;
+                best = i;
+            }
+        }
+        if (best < 0 || nearest[best] < 0.8f) break;
+        chosen.push_back(best);
+    }
+    return chosen;
+}
+
+std::vector<int> CellPath(const ShortestPaths& from, int to) {
+    std::vector<int> cells;
+    for (int c = to; c >= 0; c = from.parent[c]) cells.push_back(c);
+    std::reverse(cells.begin(), cells.end());
+    return cells;
+}
+
+// Orders waypoints into an open path by cheapest insertion until the walk would exceed the
+// budget; returns the grid cells of the walk.
+std::vector<int> OrderWalk(const Grid& g, const std::vector<int>& waypoints, double budget_m) {
+    std::vector<ShortestPaths> sp;
+    for (int w : waypoints) sp.push_back(Dijkstra(g, w));
+    auto dist = [&](int a, int b) { return static_cast<double>(sp[a].dist[waypoints[b]]); };
+    std::vector<int> order = {0};
+    double length = 0.0;
+    for (int k = 1; k < static_cast<int>(waypoints.size()); ++k) {
+        double best_add = std::numeric_limits<double>::infinity();
+        int best_pos = 0;
+        for (int pos = 0; pos <= static_cast<int>(order.size()); ++pos) {
+            double add = 0.0;
+            if (pos == 0) {
+                add = dist(k, order.front());
+            } else if (pos == static_cast<int>(order.size())) {
+                add = dist(order.back(), k);
+            } else {
+                add = dist(order[pos - 1], k) + dist(k, order[pos]) -
+                      dist(order[pos - 1], order[pos]);
+            }
+            if (add < best_add) {
+                best_add = add;
+                best_pos = pos;
+            }
+        }
+        if (order.size() >= 2 && length + best_add > budget_m) break;
+        order.insert(order.begin() + best_pos, k);
+        length += best_add;
+    }
+    std::vector<int> cells = {waypoints[order.front()]};
+    for (std::size_t i = 1; i < order.size(); ++i) {
+        const std::vector<int> leg = CellPath(sp[order[i - 1]], waypoints[order[i]]);
+        cells.insert(cells.end(), leg.begin() + 1, leg.end());
+    }
+    return cells;
+}
+
+// Control points every `step_m` along the cell path, cut at `max_length_m`.
+std::vector<Eigen::Vector2d> ControlPoints(const Grid& g, const std::vector<int>& cells,
+                                           double max_length_m, double step_m) {
+    std::vector<Eigen::Vector2d> points = {g.Center(cells.front())};
+    double along = 0.0, since_last = 0.0;
+    for (std::size_t i = 1; i < cells.size() && along < max_length_m; ++i) {
+        const double d = (g.Center(cells[i]) - g.Center(cells[i - 1])).norm();
+        along += d;
+        since_last += d;
+        if (since_last >= step_m || i + 1 == cells.size() || along >= max_length_m) {
+            points.push_back(g.Center(cells[i]));
+            since_last = 0.0;
+        }
+    }
+    return points;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Public
+// ---------------------------------------------------------------------------------------------
+
+WalkPath::WalkPath(std::vector<Eigen::Vector2d> samples) : samples_(std::move(samples)) {
+    SGF_ASSERT(!samples_.empty());
+    cumulative_.resize(samples_.size(), 0.0);
+    for (std::size_t i = 1; i < samples_.size(); ++i) {
+        cumulative_[i] = cumulative_[i - 1] + (samples_[i] - samples_[i - 1]).norm();
+    }
+}
+
+Eigen::Vector2d WalkPath::At(double s_m) const {
+    SGF_ASSERT(!samples_.empty());
+    if (s_m <= 0.0 || samples_.size() == 1) return samples_.front();
+    if (s_m >= Length()) return samples_.back();
+    const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s_m);
+    const std::size_t i = static_cast<std::size_t>(it - cumulative_.begin());
+    const double seg = cumulative_[i] - cumulative_[i - 1];
+    const double t = seg > 0.0 ? (s_m - cumulative_[i - 1]) / seg : 0.0;
+    return samples_[i - 1] + t * (samples_[i] - samples_[i - 1]);
+}
+
+std::vector<Eigen::Vector2d> CatmullRom(const std::vector<Eigen::Vector2d>& points,
+                                        int per_segment) {
+    if (points.size() < 2) return points;
+    std::vector<Eigen::Vector2d> out = {points.front()};
+    const int n = static_cast<int>(points.size());
+    for (int i = 0; i + 1 < n; ++i) {
+        const Eigen::Vector2d p0 = points[std::max(i - 1, 0)], p1 = points[i], p2 = points[i + 1],
+                              p3 = points[std::min(i + 2, n - 1)];
+        // Centripetal knots (alpha = 0.5) avoid cusps and overshoot at sharp turns.
+        auto knot = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+            return std::max(std::sqrt((b - a).norm()), 1e-4);
+        };
+        const double t0 = 0.0, t1 = t0 + knot(p0, p1), t2 = t1 + knot(p1, p2),
+                     t3 = t2 + knot(p2, p3);
+        for (int k = 1; k <= per_segment; ++k) {
+            const double t = t1 + (t2 - t1) * k / per_segment;
+            const Eigen::Vector2d a1 = ((t1 - t) * p0 + (t - t0) * p1) / (t1 - t0);
+            const Eigen::Vector2d a2 = ((t2 - t) * p1 + (t - t1) * p2) / (t2 - t1);
+            const Eigen::Vector2d a3 = ((t3 - t) * p2 + (t - t2) * p3) / (t3 - t2);
+            const Eigen::Vector2d b1 = ((t2 - t) * a1 + (t - t0) * a2) / (t2 - t0);
+            const Eigen::Vector2d b2 = ((t3 - t) * a2 + (t - t1) * a3) / (t3 - t1);
+            out.push_back(((t2 - t) * b1 + (t - t1) * b2) / (t2 - t1));
+        }
+    }
+    return out;
+}
+
+WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max_length_m,
+                  Rng& rng) {
+    SGF_ASSERT(scene.floor_polygon.size() >= 3);
+    // Plan with a margin so the spline's corner cutting and the shake keep the clearance.
+    const float c = params.clearance_m;
+    Grid grid;
+    for (float clearance : {c + 0.1f, c, 0.5f * c, 0.05f}) {
+        grid = BuildGrid(scene, params, clearance);
+        if (std::count(grid.free.begin(), grid.free.end(), 1) > 0) break;
+    }
+    std::vector<int> candidates;
+    float best_clearance = 0.0f;
+    for (int i = 0; i < grid.Size(); ++i) {
+        if (grid.free[i]) best_clearance = std::max(best_clearance, grid.clearance_m[i]);
+    }
+    for (int i = 0; i < grid.Size(); ++i) {
+        if (grid.free[i] && grid.clearance_m[i] >= 0.5f * best_clearance) candidates.push_back(i);
+    }
+    if (candidates.empty()) {
+        // Nothing free at all: stand at the polygon's vertex mean.
+        Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+        for (const Eigen::Vector2f& p : scene.floor_polygon) mean += p.cast<double>();
+        return WalkPath({mean / static_cast<double>(scene.floor_polygon.size())});
+    }
+    const int start = candidates[static_cast<std::size_t>(
+        rng.UniformInt(0, static_cast<int>(candidates.size()) - 1))];
+    const ShortestPaths from_start = Dijkstra(grid, start);
+    const std::vector<int> waypoints = SpreadWaypoints(grid, from_start, start);
+    const std::vector<int> cells = OrderWalk(grid, waypoints, max_length_m);
+    const std::vector<Eigen::Vector2d> control = ControlPoints(grid, cells, max_length_m, 0.4);
+    return WalkPath(CatmullRom(control, 20));
+}
+
+}  // namespace sgf::synth

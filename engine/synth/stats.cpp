@@ -1,0 +1,144 @@
+#include "engine/synth/stats.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/io/image_io.h"
+#include "engine/io/label_set.h"
+
+namespace sgf::synth {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json ReadJson(const fs::path& path) {
+    const std::string text = io::ReadTextFile(path.string());
+    json j = json::parse(text, nullptr, false);
+    if (j.is_discarded()) throw InputError(path.string(), std::nullopt, "malformed JSON");
+    return j;
+}
+
+const json& FirstScan(const json& j, const fs::path& path) {
+    if (!j.is_object() || !j.contains("scans") || !j["scans"].is_array() || j["scans"].empty()) {
+        throw InputError(path.string(), std::nullopt, "expected {\"scans\": [...]}");
+    }
+    return j["scans"][0];
+}
+
+void CountObjects(const fs::path& path, DatasetStats* stats) {
+    const json j = ReadJson(path);
+    const json& scan = FirstScan(j, path);
+    if (!scan.contains("objects") || !scan["objects"].is_array()) {
+        throw InputError(path.string(), std::nullopt, "expected an \"objects\" array");
+    }
+    for (const json& o : scan["objects"]) {
+        const int id = o.value("class_id", -1);
+        if (id < 0 || id >= io::kNumClasses) {
+            throw InputError(path.string(), std::nullopt, "object with a bad class_id");
+        }
+        ++stats->instances_per_class[static_cast<std::size_t>(id)];
+    }
+}
+
+void CountRelationships(const fs::path& path, DatasetStats* stats) {
+    const json j = ReadJson(path);
+    const json& scan = FirstScan(j, path);
+    if (!scan.contains("relationships") || !scan["relationships"].is_array()) {
+        throw InputError(path.string(), std::nullopt, "expected a \"relationships\" array");
+    }
+    for (const json& r : scan["relationships"]) {
+        if (!r.is_array() || r.size() < 3 || !r[2].is_number_integer()) {
+            throw InputError(path.string(), std::nullopt,
+                             "relationship is not [subject, object, predicate_id, name]");
+        }
+        const int p = r[2].get<int>();
+        if (p < 0 || p >= io::kNumPredicates) {
+            throw InputError(path.string(), std::nullopt, "relationship with a bad predicate_id");
+        }
+        ++stats->relationships_per_predicate[static_cast<std::size_t>(p)];
+    }
+}
+
+void CountScene(const fs::path& path, DatasetStats* stats) {
+    const json j = ReadJson(path);
+    const long long frames = j.value("frames", 0LL);
+    stats->frames += frames;
+    if (frames <= 0 || !j.contains("coverage")) return;
+    const json& c = j["coverage"];
+    stats->mean_coverage += c.value("mean", 0.0);
+    stats->min_coverage = std::min(stats->min_coverage, c.value("min", 1.0));
+    ++stats->scenes_with_coverage;
+}
+
+}  // namespace
+
+std::vector<std::string> ListSceneFolders(const std::string& dir) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw InputError(dir, std::nullopt, "not a folder");
+    std::vector<std::string> scenes;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind("scene_", 0) != 0 || !e.is_directory()) continue;
+        if (fs::is_regular_file(e.path() / "scene.json", ec)) scenes.push_back(e.path().string());
+    }
+    if (ec) throw InputError(dir, std::nullopt, "cannot list folder: " + ec.message());
+    std::sort(scenes.begin(), scenes.end());
+    return scenes;
+}
+
+DatasetStats CollectStats(const std::string& dir) {
+    DatasetStats stats;
+    stats.instances_per_class.assign(io::kNumClasses, 0);
+    stats.relationships_per_predicate.assign(io::kNumPredicates, 0);
+    for (const std::string& scene : ListSceneFolders(dir)) {
+        const fs::path root(scene);
+        CountObjects(root / "gt" / "objects.json", &stats);
+        CountRelationships(root / "gt" / "relationships.json", &stats);
+        CountScene(root / "scene.json", &stats);
+        ++stats.scenes;
+    }
+    if (stats.scenes_with_coverage > 0) stats.mean_coverage /= stats.scenes_with_coverage;
+    return stats;
+}
+
+std::string FormatStats(const DatasetStats& stats) {
+    std::string out;
+    char line[160];
+    std::snprintf(line, sizeof(line), "scenes: %d\nframes: %lld\n", stats.scenes, stats.frames);
+    out += line;
+    if (stats.scenes_with_coverage > 0) {
+        std::snprintf(line, sizeof(line),
+                      "object coverage: mean %.3f, lowest object %.3f (%d scenes with frames)\n",
+                      stats.mean_coverage, stats.min_coverage, stats.scenes_with_coverage);
+        out += line;
+    }
+    long long total = 0;
+    out += "\n| class | instances |\n|---|---:|\n";
+    for (std::size_t i = 0; i < stats.instances_per_class.size(); ++i) {
+        std::snprintf(line, sizeof(line), "| %s | %lld |\n",
+                      std::string(io::kClassNames[i]).c_str(), stats.instances_per_class[i]);
+        out += line;
+        total += stats.instances_per_class[i];
+    }
+    std::snprintf(line, sizeof(line), "| **all** | %lld |\n", total);
+    out += line;
+    total = 0;
+    out += "\n| predicate | relationships |\n|---|---:|\n";
+    for (std::size_t i = 0; i < stats.relationships_per_predicate.size(); ++i) {
+        std::snprintf(line, sizeof(line), "| %s | %lld |\n",
+                      std::string(io::kPredicateNames[i]).c_str(),
+                      stats.relationships_per_predicate[i]);
+        out += line;
+        total += stats.relationships_per_predicate[i];
+    }
+    std::snprintf(line, sizeof(line), "| **all** | %lld |\n", total);
+    out += line;
+    return out;
+}
+
+}  // namespace sgf::synth

@@ -1,0 +1,43 @@
+#pragma once
+/// Chooses where a trajectory looks: at each keyframe the direction (within the turn the
+/// speed limit allows) that shows the most not-yet-seen surface, each object's surface
+/// weighted equally, so small objects count as much as walls.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/synth/coverage.h"
+#include "engine/synth/random.h"
+#include "engine/synth/scene.h"
+#include "engine/synth/trajectory.h"
+
+namespace sgf::synth {
+
+/// A look direction.
+struct LookKey {
+    double yaw = 0.0;    ///< radians about +z from +x (unwrapped along a trajectory)
+    double pitch = 0.0;  ///< radians, positive up
+};
+
+/// Greedy next-best-view over coarse surface samples (no occlusion by furniture; walls of
+/// L-shaped rooms do block).
+class ViewPicker {
+public:
+    ViewPicker(const Scene& scene, const TrajectoryParams& params, std::uint64_t seed);
+    /// The look for the next keyframe at `eye` (world, metres); `previous` is the last one,
+    /// or null for the first. Marks what it shows as seen.
+    LookKey Pick(const Eigen::Vector3d& eye, const LookKey* previous, Rng& rng);
+
+private:
+    double Gain(const Eigen::Vector3d& eye, const LookKey& look, bool mark);
+
+    const Scene& scene_;
+    const TrajectoryParams& params_;
+    std::vector<SurfaceSample> samples_;
+    std::vector<float> weight_;  // 1 / samples of the sample's object
+    std::vector<char> seen_;
+};
+
+}  // namespace sgf::synth

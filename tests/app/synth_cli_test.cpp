@@ -1,0 +1,133 @@
+// End-to-end tests of `sgfusion synth`: a small generated scene loads through `info`, reruns
+// skip finished scenes and give identical files, stats and the contact sheet read the output,
+// and bad arguments and unwritable outputs give one-line errors with documented statuses.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "engine/io/image_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+    int status = -1;
+    std::string out;  // stdout and stderr together
+};
+
+Result RunSgfusion(const std::string& args) {
+    const std::string command = std::string(SGF_SGFUSION_EXE) + " " + args + " 2>&1";
+    Result r;
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buf{};
+    while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
+    const int raw = pclose(pipe);
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return r;
+}
+
+fs::path TempDir(const std::string& name) {
+    const fs::path dir = fs::path(::testing::TempDir()) / ("sgf-synth-cli-" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+int CountLines(const std::string& text) {
+    int n = 0;
+    for (char c : text) n += c == '\n' ? 1 : 0;
+    return n;
+}
+
+std::map<std::string, std::vector<std::uint8_t>> AllFiles(const fs::path& root) {
+    std::map<std::string, std::vector<std::uint8_t>> files;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+        if (e.is_regular_file()) {
+            files[fs::relative(e.path(), root).string()] =
+                sgf::io::ReadBinaryFile(e.path().string());
+        }
+    }
+    return files;
+}
+
+const char* kSmall = " --scenes 1 --seed 3 --frames 5 --width 160 --height 120";
+
+TEST(SynthCliTest, WritesASceneThatInfoReads) {
+    const fs::path out = TempDir("info") / "data";
+    const Result r = RunSgfusion("synth --out " + out.string() + kSmall);
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("frames/s"), std::string::npos) << r.out;
+    const Result info = RunSgfusion("info " + (out / "scene_0000").string());
+    ASSERT_EQ(info.status, 0) << info.out;
+    EXPECT_NE(info.out.find("format:            synthetic"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("frames:            5"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("depth size:        160x120"), std::string::npos) << info.out;
+}
+
+TEST(SynthCliTest, RerunsSkipFinishedScenesAndAreByteIdentical) {
+    const fs::path root = TempDir("rerun");
+    ASSERT_EQ(RunSgfusion("synth --out " + (root / "a").string() + kSmall).status, 0);
+    ASSERT_EQ(RunSgfusion("synth --out " + (root / "b").string() + kSmall).status, 0);
+    const auto a = AllFiles(root / "a"), b = AllFiles(root / "b");
+    ASSERT_EQ(a.size(), b.size());
+    for (const auto& [name, bytes] : a) EXPECT_TRUE(b.count(name) && bytes == b.at(name)) << name;
+    const Result again = RunSgfusion("synth --out " + (root / "a").string() + kSmall);
+    ASSERT_EQ(again.status, 0) << again.out;
+    EXPECT_NE(again.out.find("wrote 0 scene(s)"), std::string::npos) << again.out;
+    EXPECT_NE(again.out.find("1 already there"), std::string::npos) << again.out;
+}
+
+TEST(SynthCliTest, StatsAndContactSheet) {
+    const fs::path root = TempDir("stats");
+    const std::string data = (root / "data").string();
+    ASSERT_EQ(RunSgfusion("synth --out " + data +
+                          " --scenes 2 --seed 4 --frames 3 --width 160 --height 120")
+                  .status,
+              0);
+    ASSERT_EQ(RunSgfusion("synth --out " + data + " --scenes 3 --seed 4 --frames 0").status, 0);
+    const Result stats = RunSgfusion("synth --stats " + data);
+    ASSERT_EQ(stats.status, 0) << stats.out;
+    EXPECT_NE(stats.out.find("scenes: 3"), std::string::npos) << stats.out;
+    EXPECT_NE(stats.out.find("frames: 6"), std::string::npos) << stats.out;
+    EXPECT_NE(stats.out.find("| wall |"), std::string::npos) << stats.out;
+    EXPECT_NE(stats.out.find("| standing on |"), std::string::npos) << stats.out;
+    const std::string png = (root / "sheet.png").string();
+    const Result sheet =
+        RunSgfusion("synth --contact-sheet " + data + " --out " + png + " --per-scene 2");
+    ASSERT_EQ(sheet.status, 0) << sheet.out;
+    const sgf::ColorImage image = sgf::io::ReadColorImage(png);
+    EXPECT_EQ(image.width(), 6 + 2 * (3 * 256 + 6));
+    EXPECT_EQ(image.height(), 6 + 2 * (192 + 6));  // two scenes have frames
+}
+
+TEST(SynthCliTest, BadArgumentsAreOneLineWithStatus2) {
+    const std::string out = (TempDir("bad") / "x").string();
+    for (const std::string& args :
+         {std::string("synth"), "synth --out " + out + " --scenes 0",
+          "synth --out " + out + " --room garage", "synth --out " + out + " --frames -1",
+          "synth --out " + out + " --width 8", std::string("synth --stats a --contact-sheet b"),
+          "synth --contact-sheet " + out, "synth --out " + out + " --bogus"}) {
+        const Result r = RunSgfusion(args);
+        EXPECT_EQ(r.status, 2) << args << ": " << r.out;
+        EXPECT_EQ(CountLines(r.out), 1) << args << ": " << r.out;
+        EXPECT_EQ(r.out.rfind("sgfusion: error: ", 0), 0u) << r.out;
+    }
+}
+
+TEST(SynthCliTest, UnwritableOutputIsStatus4AndMissingStatsInputIs3) {
+    const Result r = RunSgfusion("synth --out /dev/null/data" + std::string(kSmall));
+    EXPECT_EQ(r.status, 4) << r.out;
+    EXPECT_EQ(CountLines(r.out), 1) << r.out;
+    const Result missing = RunSgfusion("synth --stats " + (TempDir("missing") / "none").string());
+    EXPECT_EQ(missing.status, 3) << missing.out;
+}
+
+}  // namespace

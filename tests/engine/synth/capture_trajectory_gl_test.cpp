@@ -1,0 +1,107 @@
+// Trajectory and coverage on a hand-made room: the walk stays free and smooth, and the frames
+// it renders observe most of every object's visible surface.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "engine/synth/coverage.h"
+#include "engine/synth/dataset_writer.h"
+#include "engine/synth/lighting.h"
+#include "engine/synth/trajectory.h"
+#include "tests/engine/synth/capture_test_scene.h"
+#include "tests/support/gl_fixture.h"
+
+namespace sgf::testing {
+namespace {
+
+using synth::TrajectoryParams;
+
+TEST(CaptureTrajectoryTest, StaysInsideTheRoomAndTheHeightBand) {
+    const synth::Scene scene = MakeTestRoom();
+    for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+        const std::vector<Pose> poses = synth::GenerateTrajectory(scene, {}, seed);
+        ASSERT_EQ(poses.size(), static_cast<std::size_t>(TrajectoryParams{}.frames));
+        for (std::size_t i = 0; i < poses.size(); ++i) {
+            const Eigen::Vector3d p = poses[i].translation();
+            // 0.3 m clearance is planned with a 0.1 m margin; spline and shake take < 2 cm.
+            EXPECT_TRUE(synth::IsFreePosition(scene, p, 0.28f))
+                << "seed " << seed << " frame " << i << ": " << p.transpose();
+            EXPECT_GE(p.z(), 1.0);
+            EXPECT_LE(p.z(), 1.8);
+        }
+    }
+}
+
+TEST(CaptureTrajectoryTest, IsSmoothWithinTheSpeedLimits) {
+    const synth::Scene scene = MakeTestRoom();
+    const TrajectoryParams params;
+    double max_step_m = 0.0, max_turn_deg = 0.0;
+    const std::vector<Pose> poses = synth::GenerateTrajectory(scene, params, 5);
+    synth::MaxFrameStep(poses, &max_step_m, &max_turn_deg);
+    // Limits per frame at 30 Hz, with 15% for the hand shake on top of the planned motion.
+    EXPECT_LE(max_step_m, 1.15 * params.max_speed_mps / params.fps);
+    EXPECT_LE(max_turn_deg, 1.15 * params.max_angular_speed_dps / params.fps);
+    // It does move and turn: not a static camera.
+    const double walked = (poses.back().translation() - poses.front().translation()).norm();
+    EXPECT_GT(walked + max_turn_deg, 0.5);
+    double mean_forward_z = 0.0;
+    for (const Pose& p : poses) mean_forward_z += (p.linear() * Eigen::Vector3d::UnitZ()).z();
+    EXPECT_LT(mean_forward_z / poses.size(), 0.0) << "the camera should look slightly down";
+}
+
+TEST(CaptureTrajectoryTest, IsDeterministicPerSeed) {
+    const synth::Scene scene = MakeTestRoom();
+    const std::vector<Pose> a = synth::GenerateTrajectory(scene, {}, 9);
+    const std::vector<Pose> b = synth::GenerateTrajectory(scene, {}, 9);
+    const std::vector<Pose> c = synth::GenerateTrajectory(scene, {}, 10);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].matrix(), b[i].matrix());
+    EXPECT_NE(a[100].matrix(), c[100].matrix());
+    TrajectoryParams none;
+    none.frames = 0;
+    EXPECT_TRUE(synth::GenerateTrajectory(scene, none, 9).empty());
+}
+
+TEST(CaptureTrajectoryTest, CoverageLeavesOutSurfacesAgainstWallsAndFloor) {
+    const synth::Scene scene = MakeTestRoom();
+    const synth::CoverageCounter counter(scene, {}, 1);
+    const std::vector<synth::ObjectCoverage> report = counter.Report();
+    ASSERT_EQ(report.size(), scene.objects.size());
+    // Cabinet 1.0 x 0.6 x 1.0 m: bottom (0.6 m^2) on the floor and back (1.0 m^2) at the wall
+    // are left out; 2.8 of 4.4 m^2 remain. 1320 samples: binomial spread ~1.3%.
+    const synth::ObjectCoverage& cabinet = report[7];
+    const double kept = cabinet.samples / (4.4 * 300.0);
+    EXPECT_NEAR(kept, 2.8 / 4.4, 0.05);
+    // The 0.3 x 0.3 x 0.2 m box on the table loses only its bottom: 0.33 of 0.42 m^2 remain.
+    const synth::ObjectCoverage& box = report[6];
+    EXPECT_NEAR(box.samples / (0.42 * 300.0), 0.33 / 0.42, 0.12);
+    for (const synth::ObjectCoverage& c : report) EXPECT_EQ(c.observed, 0);
+}
+
+class CaptureCoverageTest : public GlTest {};
+
+TEST_F(CaptureCoverageTest, TrajectoryObservesMostOfEveryObject) {
+    const synth::Scene scene = MakeTestRoom();
+    render::Mesh mesh = synth::BakeLighting(scene);
+    mesh.normals.clear();
+    const CameraIntrinsics k = synth::KinectIntrinsics(160, 120);
+    const std::vector<Pose> poses = synth::GenerateTrajectory(scene, {}, 3);
+    synth::CoverageCounter counter(scene, {}, 1);
+    for (const Pose& pose : poses) {
+        render::RenderView view;
+        view.intrinsics = k;
+        view.T_camera_to_world = pose;
+        renderer().BeginFrame(view);
+        renderer().Draw(mesh, {.shaded = false});
+        counter.AddFrame(k, pose, renderer().ReadDepth(), renderer().ReadIds(), 4.5f);
+    }
+    const std::vector<synth::ObjectCoverage> report = counter.Report();
+    for (const synth::ObjectCoverage& c : report) {
+        // "Most of every object": the floor under the table and far corners may stay unseen.
+        EXPECT_GT(c.Fraction(), 0.6) << "object " << c.id << " class " << c.class_id;
+    }
+    EXPECT_GT(synth::MeanCoverage(report), 0.8);
+}
+
+}  // namespace
+}  // namespace sgf::testing

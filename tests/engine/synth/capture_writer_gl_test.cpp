@@ -1,0 +1,238 @@
+// The dataset writer on a hand-made room: the folder loads through the readers as `synthetic`,
+// ground truth matches the scene, reruns are byte-identical, and stats and the contact sheet
+// read it back.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/frame_source.h"
+#include "engine/io/image_io.h"
+#include "engine/render/orbit_camera.h"
+#include "engine/synth/contact_sheet.h"
+#include "engine/synth/dataset_writer.h"
+#include "engine/synth/jpeg_encoder.h"
+#include "engine/synth/lighting.h"
+#include "engine/synth/stats.h"
+#include "tests/engine/synth/capture_test_scene.h"
+#include "tests/support/gl_fixture.h"
+
+namespace sgf::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+    const fs::path dir = fs::path(::testing::TempDir()) / ("sgf-capture-" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+synth::CaptureParams SmallParams(int frames) {
+    synth::CaptureParams p;
+    p.width = 160;
+    p.height = 120;
+    p.trajectory.frames = frames;
+    return p;
+}
+
+std::map<std::string, std::vector<std::uint8_t>> AllFiles(const fs::path& root) {
+    std::map<std::string, std::vector<std::uint8_t>> files;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+        if (e.is_regular_file()) {
+            files[fs::relative(e.path(), root).string()] = io::ReadBinaryFile(e.path().string());
+        }
+    }
+    return files;
+}
+
+class CaptureWriterTest : public GlTest {
+protected:
+    static synth::SceneWriteResult Write(const fs::path& folder, const synth::CaptureParams& p,
+                                         std::uint64_t seed = 77) {
+        const synth::SceneIdentity id{folder.filename().string(), 1, 0, seed};
+        return synth::WriteSceneFolder(MakeTestRoom(), p, id, folder.string(), &renderer());
+    }
+};
+
+TEST_F(CaptureWriterTest, OutputLoadsAsSyntheticWithPosesAndIntrinsics) {
+    const fs::path scene = TempDir("load") / "scene_0000";
+    const synth::SceneWriteResult result = Write(scene, SmallParams(8));
+    ASSERT_EQ(result.frames, 8);
+    EXPECT_FALSE(fs::exists(scene.parent_path() / ".scene_0000.partial"));
+    EXPECT_TRUE(synth::IsFinishedScene(scene.string()));
+    auto source = io::OpenFrameSource(scene.string());
+    EXPECT_EQ(source->Info().format, io::SequenceFormat::kSynthetic);
+    ASSERT_EQ(source->Size(), 8u);
+    const CameraIntrinsics k = synth::KinectIntrinsics(160, 120);
+    EXPECT_NEAR(k.fx, 525.0 / 4.0, 1e-9);
+    EXPECT_NEAR(k.cx, 79.5, 1e-9);
+    EXPECT_NEAR(source->Info().depth_intrinsics.fx, k.fx, 1e-6);
+    EXPECT_NEAR(source->Info().depth_intrinsics.cy, k.cy, 1e-6);
+    for (std::size_t i = 0; i < source->Size(); ++i) {
+        const RgbdFrame frame = source->Read(i);
+        EXPECT_EQ(frame.depth_m.width(), 160);
+        EXPECT_TRUE(frame.T_camera_to_world.matrix().isApprox(result.poses[i].matrix(), 1e-6))
+            << "frame " << i;
+    }
+}
+
+TEST_F(CaptureWriterTest, InstanceImagesMatchTheRenderedIds) {
+    const fs::path scene = TempDir("ids") / "scene_0000";
+    const synth::SceneWriteResult result = Write(scene, SmallParams(5));
+    const synth::Scene room = MakeTestRoom();
+    render::Mesh mesh = synth::BakeLighting(room);
+    std::set<std::uint32_t> seen;
+    for (int f = 0; f < 5; ++f) {
+        const io::Depth16Image ids = io::ReadDepthImage16(
+            (scene / "gt" / "instance" / (std::to_string(f) + ".png")).string());
+        render::RenderView view;
+        view.intrinsics = synth::KinectIntrinsics(160, 120);
+        view.T_camera_to_world = result.poses[f];
+        view.far_m = 50.0f;
+        renderer().BeginFrame(view);
+        renderer().Draw(mesh, {.shaded = false});
+        const IdImage expected = renderer().ReadIds();
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+            ASSERT_EQ(ids.data()[i], expected.data()[i]) << "frame " << f << " pixel " << i;
+            ASSERT_TRUE(ids.data()[i] == 0 || room.Find(ids.data()[i]));
+            seen.insert(ids.data()[i]);
+        }
+    }
+    EXPECT_GE(seen.size(), 4u);
+}
+
+TEST_F(CaptureWriterTest, CleanDepthIsTheRenderedDepth) {
+    const fs::path scene = TempDir("clean") / "scene_0000";
+    synth::CaptureParams p = SmallParams(2);
+    p.sensor.clean = true;
+    const synth::SceneWriteResult result = Write(scene, p);
+    render::Mesh mesh = synth::BakeLighting(MakeTestRoom());
+    render::RenderView view;
+    view.intrinsics = synth::KinectIntrinsics(160, 120);
+    view.T_camera_to_world = result.poses[1];
+    view.far_m = 50.0f;
+    renderer().BeginFrame(view);
+    renderer().Draw(mesh, {.shaded = false});
+    const DepthImage depth = renderer().ReadDepth();
+    const io::Depth16Image mm = io::ReadDepthImage16((scene / "depth" / "1.png").string());
+    for (std::size_t i = 0; i < mm.size(); ++i) {
+        ASSERT_EQ(mm.data()[i], static_cast<std::uint16_t>(std::lround(depth.data()[i] * 1000.0f)));
+    }
+}
+
+TEST_F(CaptureWriterTest, RerunsAreByteIdentical) {
+    const fs::path root = TempDir("determinism");
+    Write(root / "a" / "scene_0000", SmallParams(6));
+    Write(root / "b" / "scene_0000", SmallParams(6));
+    Write(root / "c" / "scene_0000", SmallParams(6), 78);
+    const auto a = AllFiles(root / "a"), b = AllFiles(root / "b"), c = AllFiles(root / "c");
+    ASSERT_EQ(a.size(), 6u + 6u * 4u);  // intrinsics x2, gt x3, scene.json; 4 per frame
+    ASSERT_EQ(a.size(), b.size());
+    for (const auto& [name, bytes] : a) {
+        ASSERT_TRUE(b.count(name)) << name;
+        EXPECT_TRUE(bytes == b.at(name)) << name << " differs between identical runs";
+    }
+    EXPECT_FALSE(a.at("scene_0000/color/3.jpg") == c.at("scene_0000/color/3.jpg"))
+        << "another scene seed gives another sequence";
+}
+
+TEST_F(CaptureWriterTest, GroundTruthFilesDescribeTheScene) {
+    const fs::path scene = TempDir("gt") / "scene_0000";
+    Write(scene, SmallParams(3));
+    const auto objects =
+        nlohmann::json::parse(io::ReadTextFile((scene / "gt" / "objects.json").string()));
+    const auto& list = objects["scans"][0]["objects"];
+    ASSERT_EQ(list.size(), 8u);
+    EXPECT_EQ(objects["scans"][0]["scan"], "scene_0000");
+    EXPECT_EQ(list[5]["id"], "6");
+    EXPECT_EQ(list[5]["label"], "table");
+    EXPECT_EQ(list[5]["class_id"], 6);
+    const auto rels =
+        nlohmann::json::parse(io::ReadTextFile((scene / "gt" / "relationships.json").string()));
+    EXPECT_EQ(rels["scans"][0]["objects"]["7"], "otherfurniture");
+    ASSERT_EQ(rels["scans"][0]["relationships"].size(), 3u);
+    EXPECT_EQ(rels["scans"][0]["relationships"][1],
+              nlohmann::json({7, 6, io::kSupportedBy, "supported by"}));
+    const auto meta = nlohmann::json::parse(io::ReadTextFile((scene / "scene.json").string()));
+    EXPECT_EQ(meta["generator_version"], synth::kGeneratorVersion);
+    EXPECT_EQ(meta["frames"], 3);
+    EXPECT_EQ(meta["room_type"], "office");
+    EXPECT_EQ(meta["coverage"]["objects"].size(), 8u);
+    EXPECT_EQ(meta["sensor_params"]["max_range_m"], 4.5);
+    const std::string ply = io::ReadTextFile((scene / "gt" / "mesh.ply").string());
+    EXPECT_EQ(ply.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+    EXPECT_NE(ply.find("element vertex 192\n"), std::string::npos);  // 8 boxes x 24 vertices
+    EXPECT_NE(ply.find("property ushort objectId\nproperty ushort classId\n"), std::string::npos);
+}
+
+TEST_F(CaptureWriterTest, ZeroFramesWritesGroundTruthOnly) {
+    const fs::path scene = TempDir("gt-only") / "scene_0000";
+    const synth::SceneWriteResult result = synth::WriteSceneFolder(
+        MakeTestRoom(), SmallParams(0), {"scene_0000", 1, 0, 5}, scene.string(), nullptr);
+    EXPECT_EQ(result.frames, 0);
+    EXPECT_TRUE(fs::exists(scene / "gt" / "objects.json"));
+    EXPECT_TRUE(fs::exists(scene / "scene.json"));
+    EXPECT_FALSE(fs::exists(scene / "color"));
+}
+
+TEST_F(CaptureWriterTest, StaleTemporaryFolderIsReplaced) {
+    const fs::path root = TempDir("stale");
+    fs::create_directories(root / ".scene_0000.partial" / "color");
+    io::WriteFileAtomic((root / ".scene_0000.partial" / "color" / "99.jpg").string(), "junk");
+    Write(root / "scene_0000", SmallParams(2));
+    EXPECT_FALSE(fs::exists(root / ".scene_0000.partial"));
+    EXPECT_FALSE(fs::exists(root / "scene_0000" / "color" / "99.jpg"));
+    EXPECT_EQ(synth::ListSceneFolders(root.string()).size(), 1u);
+}
+
+TEST_F(CaptureWriterTest, StatsAndContactSheetReadTheDataset) {
+    const fs::path root = TempDir("stats");
+    Write(root / "scene_0000", SmallParams(4));
+    Write(root / "scene_0001", SmallParams(4), 99);
+    const synth::DatasetStats stats = synth::CollectStats(root.string());
+    EXPECT_EQ(stats.scenes, 2);
+    EXPECT_EQ(stats.frames, 8);
+    EXPECT_EQ(stats.instances_per_class[io::kWallClass], 8);
+    EXPECT_EQ(stats.instances_per_class[6], 2);
+    EXPECT_EQ(stats.relationships_per_predicate[io::kStandingOn], 4);
+    const std::string table = synth::FormatStats(stats);
+    EXPECT_NE(table.find("| wall | 8 |"), std::string::npos) << table;
+    EXPECT_NE(table.find("| supported by | 2 |"), std::string::npos) << table;
+
+    synth::ContactSheetParams sheet_params;
+    sheet_params.per_scene = 2;
+    sheet_params.thumb_width = 80;
+    const ColorImage sheet = synth::MakeContactSheet(root.string(), sheet_params);
+    EXPECT_EQ(sheet.width(), 6 + 2 * (3 * 80 + 6));
+    EXPECT_EQ(sheet.height(), 6 + 2 * (60 + 6));
+    std::set<std::uint32_t> colours;
+    for (const Rgb8& c : sheet.pixels()) colours.insert(c.r << 16 | c.g << 8 | c.b);
+    EXPECT_GT(colours.size(), 50u);
+}
+
+TEST_F(CaptureWriterTest, JpegDecodesCloseToTheRenderedColour) {
+    render::RenderView view;
+    view.intrinsics = synth::KinectIntrinsics(160, 120);
+    view.T_camera_to_world = render::LookAt({1, 1, 1.5}, {2.5, 2, 0.5}, {0, 0, 1});
+    renderer().BeginFrame(view);
+    renderer().Draw(synth::BakeLighting(MakeTestRoom()), {.shaded = false});
+    const ColorImage color = renderer().ReadColor();
+    const ColorImage decoded = io::DecodeColorImage(synth::EncodeJpeg(color, 90), "test.jpg");
+    ASSERT_EQ(decoded.width(), color.width());
+    double se = 0.0;
+    for (std::size_t i = 0; i < color.size(); ++i) {
+        const Rgb8 a = color.data()[i], b = decoded.data()[i];
+        se += (a.r - b.r) * (a.r - b.r) + (a.g - b.g) * (a.g - b.g) + (a.b - b.b) * (a.b - b.b);
+    }
+    const double psnr = 10.0 * std::log10(255.0 * 255.0 / (se / (3.0 * color.size())));
+    EXPECT_GT(psnr, 30.0) << "quality 90 of flat-shaded boxes";
+}
+
+}  // namespace
+}  // namespace sgf::testing
