@@ -4,6 +4,7 @@ sgf_add_module(io
         frame_files.cpp
         image_io.cpp
         label_set.cpp
+        ply.cpp
         text_parse.cpp
         rscan_reader.cpp
         scannet_folder_reader.cpp

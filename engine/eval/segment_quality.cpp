@@ -1,0 +1,174 @@
+#include "engine/eval/segment_quality.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <unordered_map>
+
+#include "engine/core/error.h"
+
+namespace sgf::eval {
+namespace {
+
+// =============================================================================================
+// A uniform grid over points for radius queries.
+// =============================================================================================
+
+class PointGrid {
+public:
+    PointGrid(const std::vector<Eigen::Vector3f>& points, float cell_m)
+        : points_(points), inv_cell_(1.0f / cell_m) {
+        for (std::size_t i = 0; i < points.size(); ++i) cells_[Key(Cell(points[i]))].push_back(i);
+    }
+
+    /// Index of the nearest point within `radius_m` (<= cell size), or -1.
+    long long Nearest(const Eigen::Vector3f& q, float radius_m) const {
+        long long best = -1;
+        float best_d2 = radius_m * radius_m;
+        ForNeighbours(q, [&](std::size_t i) {
+            const float d2 = (points_[i] - q).squaredNorm();
+            if (d2 <= best_d2) best_d2 = d2, best = static_cast<long long>(i);
+        });
+        return best;
+    }
+
+    /// Calls fn(i) for every point within `radius_m` (<= cell size) of q.
+    template <typename Fn>
+    void ForWithin(const Eigen::Vector3f& q, float radius_m, Fn&& fn) const {
+        const float r2 = radius_m * radius_m;
+        ForNeighbours(q, [&](std::size_t i) {
+            if ((points_[i] - q).squaredNorm() <= r2) fn(i);
+        });
+    }
+
+private:
+    Eigen::Vector3i Cell(const Eigen::Vector3f& p) const {
+        return (p * inv_cell_).array().floor().cast<int>();
+    }
+    static std::int64_t Key(const Eigen::Vector3i& c) {
+        return (static_cast<std::int64_t>(c.x() & 0x1FFFFF) << 42) |
+               (static_cast<std::int64_t>(c.y() & 0x1FFFFF) << 21) |
+               static_cast<std::int64_t>(c.z() & 0x1FFFFF);
+    }
+    template <typename Fn>
+    void ForNeighbours(const Eigen::Vector3f& q, Fn&& fn) const {
+        const Eigen::Vector3i c = Cell(q);
+        for (int dz = -1; dz <= 1; ++dz) {
+            for (int dy = -1; dy <= 1; ++dy) {
+                for (int dx = -1; dx <= 1; ++dx) {
+                    auto it = cells_.find(Key(c + Eigen::Vector3i(dx, dy, dz)));
+                    if (it == cells_.end()) continue;
+                    for (std::size_t i : it->second) fn(i);
+                }
+            }
+        }
+    }
+
+    const std::vector<Eigen::Vector3f>& points_;
+    float inv_cell_;
+    std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
+};
+
+}  // namespace
+
+SegmentQuality EvaluateSegments(const GtSurface& gt, const std::vector<Eigen::Vector3f>& positions,
+                                const std::vector<std::int64_t>& segment,
+                                const SegmentQualityParams& params) {
+    SGF_ASSERT(positions.size() == segment.size());
+    SegmentQuality q;
+    const float cell = std::max(params.assign_distance_m, params.coverage_radius_m);
+    const PointGrid gt_grid(gt.points, cell);
+
+    // Instance histogram per segment, from each surfel's nearest GT sample.
+    std::map<std::int64_t, std::map<std::uint32_t, std::size_t>> histogram;
+    std::size_t unassigned = 0;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        if (segment[i] <= 0) continue;
+        ++q.surfels;
+        const long long nearest = gt_grid.Nearest(positions[i], params.assign_distance_m);
+        if (nearest < 0) {
+            ++unassigned;
+            continue;
+        }
+        ++histogram[segment[i]][gt.instance[static_cast<std::size_t>(nearest)]];
+    }
+    std::size_t assigned = 0, majority_sum = 0, matched = 0, under = 0;
+    for (const auto& [seg, counts] : histogram) {
+        std::size_t total = 0, first = 0, second = 0;
+        for (const auto& [instance, n] : counts) {
+            total += n;
+            if (n > first) {
+                second = first, first = n;
+            } else if (n > second) {
+                second = n;
+            }
+        }
+        assigned += total;
+        majority_sum += first;
+        if (second > params.second_instance_share * total) ++under;
+        if (first >= params.match_min_share * total &&
+            second <= params.match_max_other_share * total) {
+            matched += total;
+        }
+    }
+    q.segments = histogram.size();
+    q.purity = assigned ? static_cast<double>(majority_sum) / assigned : 0.0;
+    q.undersegmentation = q.segments ? static_cast<double>(under) / q.segments : 0.0;
+    q.matched_surfel_share = assigned ? static_cast<double>(matched) / assigned : 0.0;
+    q.unassigned_share = q.surfels ? static_cast<double>(unassigned) / q.surfels : 0.0;
+
+    // Coverage: visible GT samples with a surfel nearby, per instance.
+    std::vector<std::uint8_t> covered(gt.size(), 0);
+    const PointGrid surfel_grid(positions, cell);
+    for (std::size_t s = 0; s < gt.size(); ++s) {
+        if (!gt.visible[s]) continue;
+        surfel_grid.ForWithin(gt.points[s], params.coverage_radius_m,
+                              [&](std::size_t) { covered[s] = 1; });
+    }
+    std::map<std::uint32_t, InstanceCoverage> per_instance;
+    for (std::size_t s = 0; s < gt.size(); ++s) {
+        if (!gt.visible[s]) continue;
+        InstanceCoverage& c = per_instance[gt.instance[s]];
+        c.instance = gt.instance[s];
+        c.class_id =
+            gt.instance[s] < gt.instance_class.size() ? gt.instance_class[gt.instance[s]] : 0;
+        ++c.visible_samples;
+        c.covered_samples += covered[s];
+    }
+    double coverage_sum = 0.0;
+    for (const auto& [id, c] : per_instance) {
+        q.instances.push_back(c);
+        coverage_sum += static_cast<double>(c.covered_samples) / c.visible_samples;
+    }
+    q.coverage = q.instances.empty() ? 0.0 : coverage_sum / q.instances.size();
+    return q;
+}
+
+SegmentQuality Combine(const std::vector<SegmentQuality>& scenes) {
+    SegmentQuality all;
+    double purity = 0, matched = 0, under = 0, coverage = 0, unassigned = 0;
+    double assigned_surfels = 0;
+    for (const SegmentQuality& s : scenes) {
+        const double assigned = static_cast<double>(s.surfels) * (1.0 - s.unassigned_share);
+        assigned_surfels += assigned;
+        purity += s.purity * assigned;
+        matched += s.matched_surfel_share * assigned;
+        under += s.undersegmentation * static_cast<double>(s.segments);
+        unassigned += s.unassigned_share * static_cast<double>(s.surfels);
+        for (const InstanceCoverage& c : s.instances) {
+            coverage += static_cast<double>(c.covered_samples) / c.visible_samples;
+            all.instances.push_back(c);
+        }
+        all.segments += s.segments;
+        all.surfels += s.surfels;
+    }
+    all.purity = assigned_surfels > 0 ? purity / assigned_surfels : 0.0;
+    all.matched_surfel_share = assigned_surfels > 0 ? matched / assigned_surfels : 0.0;
+    all.undersegmentation = all.segments ? under / static_cast<double>(all.segments) : 0.0;
+    all.unassigned_share = all.surfels ? unassigned / static_cast<double>(all.surfels) : 0.0;
+    all.coverage = all.instances.empty() ? 0.0 : coverage / all.instances.size();
+    return all;
+}
+
+}  // namespace sgf::eval
