@@ -19,10 +19,15 @@ configure: deps
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The main job on the built-in default (for now the real 7-Scenes sample in ../shared).
+# The built-in default scene: generated once with a fixed seed (later runs skip it).
+DEMO_SCENE := out/demo/synth/scene_0000
+
+# The main job on the built-in default scene, and on the real 7-Scenes sample in ../shared.
 demo: build
 	mkdir -p out/demo
-	$(SGFUSION) info $(SAMPLE)
+	$(SGFUSION) synth --out out/demo/synth --scenes 1 --seed 1
+	$(SGFUSION) info $(DEMO_SCENE)
+	$(SGFUSION) snapshot $(DEMO_SCENE) --out out/demo/synthetic.png --frames 30 --frame-step 30
 	$(SGFUSION) snapshot $(SAMPLE) --out out/demo/snapshot.png
 
 # Every test through CTest; a virtual X server lets the window tests run headless.
@@ -32,6 +37,8 @@ test: build
 # The README's pictures, made by the project's own commands.
 screenshots: build
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/demo-snapshot.png
+	$(SGFUSION) synth --out out/screenshots/synth --scenes 4 --seed 11 --frames 300
+	$(SGFUSION) synth --contact-sheet out/screenshots/synth --out screenshots/synth-contact-sheet.png --per-scene 3
 
 format:
 	git ls-files '*.cpp' '*.h' | xargs clang-format -i

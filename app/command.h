@@ -2,6 +2,7 @@
 /// Subcommands of `sgfusion`: each registers itself on the CLI11 app and runs when selected.
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 #include "engine/io/frame_source.h"
@@ -12,6 +13,13 @@ class App;
 
 namespace sgf::app {
 
+/// A command line that parses but cannot be served (e.g. a mode not available yet); main turns
+/// it into a one-line error with exit status 2.
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
 /// What a subcommand's callback returns: the process exit status.
 using CommandRun = std::function<int()>;
 
@@ -20,5 +28,9 @@ void AddSourceOptions(CLI::App& command, io::SourceOptions& options);
 
 void RegisterInfoCommand(CLI::App& app, CommandRun& run);
 void RegisterSnapshotCommand(CLI::App& app, CommandRun& run);
+void RegisterRunCommand(CLI::App& app, CommandRun& run);
+void RegisterBenchCommand(CLI::App& app, CommandRun& run);
+void RegisterSynthCommand(CLI::App& app, CommandRun& run);
+void RegisterEvalCommand(CLI::App& app, CommandRun& run);
 
 }  // namespace sgf::app

@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
     sgf::app::CommandRun run;
     sgf::app::RegisterInfoCommand(app, run);
     sgf::app::RegisterSnapshotCommand(app, run);
+    sgf::app::RegisterRunCommand(app, run);
+    sgf::app::RegisterBenchCommand(app, run);
+    sgf::app::RegisterSynthCommand(app, run);
+    sgf::app::RegisterEvalCommand(app, run);
 
     try {
         app.parse(argc, argv);
@@ -41,6 +45,8 @@ int main(int argc, char** argv) {
     }
     try {
         return run ? run() : 0;
+    } catch (const sgf::app::UsageError& e) {
+        return Fail(sgf::ExitCode::kUsage, e.what());
     } catch (const sgf::InputError& e) {
         return Fail(sgf::ExitCode::kBadInput, e.what());
     } catch (const sgf::OutputError& e) {

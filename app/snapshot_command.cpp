@@ -11,6 +11,7 @@
 #include "app/command.h"
 #include "engine/core/point_cloud.h"
 #include "engine/io/image_io.h"
+#include "engine/pipeline/pipeline.h"
 #include "engine/render/orbit_camera.h"
 #include "engine/render/renderer.h"
 
@@ -27,7 +28,9 @@ struct SnapshotArgs {
     int width = 960;
     int height = 720;
     std::string view = "camera";
-    double pullback_m = 0.6;  // camera view: step back from the first frame's pose
+    std::string mode = "points";  // points: naive back-projection; rgb / segments: the map
+    long long frame = -1;         // map modes: process up to this frame index (-1: all)
+    double pullback_m = 0.6;      // camera view: step back from the first frame's pose
     double hfov_deg = 80.0;
 };
 
@@ -72,6 +75,42 @@ render::RenderView MakeView(const SnapshotArgs& args, const Pose& first_pose,
     return view;
 }
 
+// A well-spread colour per segment id (golden-ratio hues), grey for unlabelled.
+Rgb8 SegmentColor(std::int64_t id) {
+    if (id <= 0) return {90, 90, 90};
+    const double h = std::fmod(static_cast<double>(id) * 0.618033988749895, 1.0) * 6.0;
+    const double s = 0.55 + 0.35 * std::fmod(static_cast<double>(id) * 0.371, 1.0);
+    const double v = 0.95;
+    const int sector = static_cast<int>(h);
+    const double f = h - sector, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+    const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
+    auto c = [](double x) { return static_cast<std::uint8_t>(std::lround(255.0 * x)); };
+    return {c(rgb[sector][0]), c(rgb[sector][1]), c(rgb[sector][2])};
+}
+
+// The pipeline's surfel map (stable surfels) after the frames up to `args.frame`.
+OrientedPointCloud MapCloud(io::FrameSource& source, const SnapshotArgs& args, Pose* first_pose) {
+    pipeline::Pipeline pipe;
+    for (std::size_t i = 0; i < source.Size(); ++i) {
+        const RgbdFrame frame = source.Read(i);
+        if (args.frame >= 0 && frame.index.value() > args.frame) break;
+        if (i == 0) *first_pose = frame.T_camera_to_world;
+        pipe.Step(frame);
+    }
+    const recon::SurfelMap& map = pipe.map();
+    OrientedPointCloud cloud;
+    for (std::size_t i = 0; i < map.size(); ++i) {
+        if (!map.stable(i)) continue;
+        cloud.positions.push_back(map.positions()[i]);
+        cloud.normals.push_back(map.normals()[i]);
+        cloud.radii_m.push_back(map.radii_m()[i]);
+        cloud.colors.push_back(args.mode == "segments"
+                                   ? SegmentColor(pipe.inseg().ResolveSegment(map.label(i)).value())
+                                   : map.colors()[i]);
+    }
+    return cloud;
+}
+
 int RunSnapshot(const SnapshotArgs& args) {
     const auto start = std::chrono::steady_clock::now();
     if (args.view != "camera" && args.view != "orbit") {
@@ -84,7 +123,11 @@ int RunSnapshot(const SnapshotArgs& args) {
     OrientedPointCloud cloud;
     Pose first_pose = Pose::Identity();
     int used = 0;
-    for (std::size_t i = 0; i < source->Size() && used < args.frames;
+    if (args.mode != "points") {
+        cloud = MapCloud(*source, args, &first_pose);
+        used = static_cast<int>(source->Size());
+    }
+    for (std::size_t i = 0; args.mode == "points" && i < source->Size() && used < args.frames;
          i += static_cast<std::size_t>(args.frame_step)) {
         const RgbdFrame frame = source->Read(i);
         if (used == 0) first_pose = frame.T_camera_to_world;
@@ -130,6 +173,11 @@ void RegisterSnapshotCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--view", args->view,
                     "camera (behind the first frame) or orbit (framing the cloud)")
         ->check(CLI::IsMember({"camera", "orbit"}));
+    cmd->add_option("--mode", args->mode,
+                    "points (first frames back-projected), rgb or segments (the pipeline's "
+                    "surfel map)")
+        ->check(CLI::IsMember({"points", "rgb", "segments"}));
+    cmd->add_option("--frame", args->frame, "map modes: stop after this frame number (-1: all)");
     cmd->add_option("--pullback", args->pullback_m, "camera view: metres behind the first frame");
     cmd->add_option("--hfov", args->hfov_deg, "horizontal field of view, degrees")
         ->check(CLI::Range(10.0, 150.0));

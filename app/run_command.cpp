@@ -1,0 +1,96 @@
+// `sgfusion run PATH --out DIR --no-gnn`: the pipeline over a whole sequence, writing the
+// segmented map (segments.ply), the scene graph (graph.json) and stage times (timing.json).
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/command.h"
+#include "app/frame_progress.h"
+#include "engine/core/error.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/run_outputs.h"
+#include "engine/pipeline/sequence_run.h"
+
+namespace sgf::app {
+namespace {
+
+struct RunArgs {
+    std::string path;
+    std::string out;
+    std::string model;
+    io::SourceOptions source;
+    bool no_gnn = false;
+    bool sync = false;       // the only mode so far: the threaded runner is a later issue
+    int working_level = -1;  // -1: the default of ReconParams
+};
+
+std::vector<std::uint8_t> Bytes(const std::string& text) { return {text.begin(), text.end()}; }
+
+int RunRun(const RunArgs& args) {
+    if (!args.no_gnn) {
+        std::fprintf(stderr, "sgfusion: error: the network is not available yet (use --no-gnn)\n");
+        return static_cast<int>(ExitCode::kUsage);
+    }
+    pipeline::PipelineParams params;
+    if (args.working_level >= 0) params.recon.pyramid.working_level = args.working_level;
+
+    auto source = io::OpenFrameSource(args.path, args.source);
+    if (source->Size() == 0)
+        throw InputError(args.path, std::nullopt, "no frames in the selected range");
+    pipeline::PrepareOutputDir(args.out);
+
+    pipeline::Pipeline pipe(params);
+    pipeline::SequenceRunResult run;
+    {
+        FrameProgress progress;
+        run = pipeline::RunSequence(*source, pipe, [&progress](std::size_t done, std::size_t n) {
+            progress.Show("run", done, n);
+        });
+    }
+    if (run.timings.size() == 0) throw InputError(args.path, std::nullopt, "no readable frames");
+
+    const std::filesystem::path dir(args.out);
+    const std::string scan_id = pipeline::ScanIdFromPath(args.path);
+    pipeline::WriteFilesAtomic({
+        {(dir / "segments.ply").string(), pipeline::SegmentsPly(pipe.map())},
+        {(dir / "graph.json").string(),
+         Bytes(pipeline::GraphJson(pipe.graph(), params, scan_id, pipe.frames()))},
+        {(dir / "timing.json").string(), Bytes(run.timings.ToJson())},
+    });
+
+    const pipeline::StageSummary total = run.timings.Summary(pipeline::kStageNames.size() - 1);
+    std::cout << fmt::format(
+        "wrote {}: segments.ply ({} stable surfels), graph.json ({} segments, {} edges), "
+        "timing.json ({} frames{}, median {:.1f} ms per frame)\n",
+        args.out, pipe.map().StableCount(), pipe.graph().nodes().size(),
+        pipe.graph().neighbours().EdgeCount(), run.timings.size(),
+        run.skipped_frames > 0 ? fmt::format(", {} skipped", run.skipped_frames) : "",
+        total.median_ms);
+    return 0;
+}
+
+}  // namespace
+
+void RegisterRunCommand(CLI::App& app, CommandRun& run) {
+    auto args = std::make_shared<RunArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "run", "Run the pipeline over a sequence: segments.ply, graph.json, timing.json");
+    cmd->add_option("PATH", args->path, "sequence folder or .sens file")->required();
+    cmd->add_option("--out", args->out, "output folder (created)")->required();
+    CLI::Option* no_gnn =
+        cmd->add_flag("--no-gnn", args->no_gnn,
+                      "reconstruction, segments and neighbour graph only (no predictions)");
+    cmd->add_option("--model", args->model, "network weights (not available yet)")
+        ->excludes(no_gnn);
+    cmd->add_flag("--sync", args->sync, "process synchronously on one thread (the default now)");
+    cmd->add_option("--working-level", args->working_level,
+                    "pyramid level of the segmentation (default 2: 640x480 -> 160x120)")
+        ->check(CLI::Range(0, 5));
+    AddSourceOptions(*cmd, args->source);
+    cmd->callback([args, &run] { run = [args] { return RunRun(*args); }; });
+}
+
+}  // namespace sgf::app

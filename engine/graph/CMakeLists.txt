@@ -1,0 +1,8 @@
+sgf_add_module(graph
+    SOURCES
+        edge_descriptor.cpp
+        neighbour_graph.cpp
+        scene_graph.cpp
+        segment_properties.cpp
+        update_scheduler.cpp
+    PUBLIC_DEPS sgf_core sgf_recon)

@@ -1,0 +1,9 @@
+sgf_add_module(pipeline
+    SOURCES
+        pipeline.cpp
+        pipeline_params.cpp
+        run_outputs.cpp
+        sequence_run.cpp
+        stage_timings.cpp
+    PUBLIC_DEPS sgf_core sgf_io sgf_recon sgf_graph
+    PRIVATE_DEPS nlohmann_json::nlohmann_json)

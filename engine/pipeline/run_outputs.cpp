@@ -1,0 +1,150 @@
+#include "engine/pipeline/run_outputs.h"
+
+#include <unistd.h>
+
+#include <bit>
+#include <filesystem>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/io/image_io.h"
+
+namespace sgf::pipeline {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+// PLY
+// ---------------------------------------------------------------------------------------------
+
+void PutU32(std::uint32_t v, std::vector<std::uint8_t>* out) {
+    for (int b = 0; b < 4; ++b) out->push_back(static_cast<std::uint8_t>(v >> (8 * b)));
+}
+void PutF32(float v, std::vector<std::uint8_t>* out) {
+    PutU32(std::bit_cast<std::uint32_t>(v), out);
+}
+void PutVec(const Eigen::Vector3f& v, std::vector<std::uint8_t>* out) {
+    for (int k = 0; k < 3; ++k) PutF32(v[k], out);
+}
+
+std::string PlyHeader(std::size_t vertices) {
+    return "ply\nformat binary_little_endian 1.0\n"
+           "comment SceneGraphFusion segments: stable surfels, world frame, metres\n"
+           "element vertex " +
+           std::to_string(vertices) +
+           "\nproperty float x\nproperty float y\nproperty float z\nproperty int label\n"
+           "property float nx\nproperty float ny\nproperty float nz\n"
+           "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+           "property float confidence\nproperty float radius\nend_header\n";
+}
+
+// ---------------------------------------------------------------------------------------------
+// graph.json
+// ---------------------------------------------------------------------------------------------
+
+nlohmann::json Vec(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json SegmentJson(const graph::SegmentProperties& p, const graph::SceneGraph& graph) {
+    return {{"id", p.id.value()},
+            {"surfels", p.surfel_count},
+            {"centroid_m", Vec(p.centroid_m)},
+            {"std_m", Vec(p.std_m)},
+            {"bbox_min_m", Vec(p.bbox.min_m)},
+            {"bbox_max_m", Vec(p.bbox.max_m)},
+            {"bbox_size_m", Vec(p.bbox.Size())},
+            {"max_length_m", p.max_length_m},
+            {"volume_m3", p.volume_m3},
+            {"last_changed_frame", p.last_changed_frame},
+            {"due", graph.scheduler().IsDue(p.id, graph.frame())}};
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> SegmentsPly(const recon::SurfelMap& map) {
+    const std::string header = PlyHeader(map.StableCount());
+    std::vector<std::uint8_t> out(header.begin(), header.end());
+    out.reserve(header.size() + map.StableCount() * kSegmentsPlyVertexBytes);
+    for (std::size_t i = 0; i < map.size(); ++i) {
+        if (!map.stable(i)) continue;
+        PutVec(map.positions()[i], &out);
+        PutU32(static_cast<std::uint32_t>(map.raw_labels()[i]), &out);
+        PutVec(map.normals()[i], &out);
+        const Rgb8 c = map.colors()[i];
+        out.insert(out.end(), {c.r, c.g, c.b});
+        PutF32(map.confidences()[i], &out);
+        PutF32(map.radii_m()[i], &out);
+    }
+    return out;
+}
+
+std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& params,
+                      const std::string& scan_id, int frames_processed, int indent) {
+    nlohmann::json segments = nlohmann::json::array();
+    for (const auto& [id, p] : graph.nodes()) segments.push_back(SegmentJson(p, graph));
+    nlohmann::json edges = nlohmann::json::array();
+    for (const auto& [a, b] : graph.Edges()) {
+        const graph::EdgeDescriptor d = graph.Descriptor(a, b);
+        edges.push_back({{"from", a.value()}, {"to", b.value()}, {"descriptor", d}});
+    }
+    const nlohmann::json j = {
+        {"scan_id", scan_id},
+        {"frames", frames_processed},
+        {"params", nlohmann::json::parse(PipelineParamsToJson(params, -1))},
+        {"descriptor_layout",
+         "c_from-c_to (3, m), s_from-s_to (3, m), log(b_from/b_to) (3), log(V_from/V_to), "
+         "log(L_from/L_to)"},
+        {"segments", segments},
+        {"edges", edges}};
+    return j.dump(indent);
+}
+
+std::string ScanIdFromPath(const std::string& path) {
+    fs::path p(path);
+    if (!p.has_filename()) p = p.parent_path();
+    const std::string name = p.has_extension() ? p.stem().string() : p.filename().string();
+    return name.empty() ? std::string("scan") : name;
+}
+
+void WriteFilesAtomic(const std::vector<std::pair<std::string, std::vector<std::uint8_t>>>& files) {
+    const std::string suffix = ".partial-" + std::to_string(::getpid());
+    std::vector<std::string> staged;
+    const auto discard = [&staged] {
+        std::error_code ec;
+        for (const std::string& s : staged) fs::remove(s, ec);
+    };
+    try {
+        for (const auto& [path, bytes] : files) {
+            io::WriteFileAtomic(path + suffix, bytes);
+            staged.push_back(path + suffix);
+        }
+    } catch (...) {
+        discard();
+        throw;
+    }
+    for (std::size_t k = 0; k < files.size(); ++k) {
+        std::error_code ec;
+        fs::rename(staged[k], files[k].first, ec);
+        if (ec) {
+            discard();
+            throw OutputError(files[k].first, ec.message());
+        }
+    }
+}
+
+void PrepareOutputDir(const std::string& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) {
+        throw OutputError(dir, ec ? ec.message() : std::string("not a folder"));
+    }
+    const std::string probe =
+        (fs::path(dir) / (".sgf-probe-" + std::to_string(::getpid()))).string();
+    io::WriteFileAtomic(probe, std::string());
+    fs::remove(probe, ec);
+}
+
+}  // namespace sgf::pipeline

@@ -1,0 +1,27 @@
+#pragma once
+/// Runs a Pipeline over a whole frame source, timing read/decode separately from processing.
+
+#include <cstddef>
+#include <functional>
+
+#include "engine/io/frame_source.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/stage_timings.h"
+
+namespace sgf::pipeline {
+
+/// Called after each frame with (frames done, frames in the source).
+using SequenceProgress = std::function<void(std::size_t, std::size_t)>;
+
+/// What RunSequence did.
+struct SequenceRunResult {
+    TimingLog timings;       ///< one entry per processed frame, read_ms included
+    int skipped_frames = 0;  ///< unreadable frames skipped (SourceOptions::skip_bad_frames)
+};
+
+/// Reads every frame of `source` (TryRead: bad frames are skipped when the source's options
+/// allow it, otherwise InputError propagates) and steps `pipeline` with it.
+SequenceRunResult RunSequence(io::FrameSource& source, Pipeline& pipeline,
+                              const SequenceProgress& progress = nullptr);
+
+}  // namespace sgf::pipeline

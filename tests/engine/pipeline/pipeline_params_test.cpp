@@ -1,0 +1,119 @@
+#include "engine/pipeline/pipeline_params.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+
+namespace sgf::pipeline {
+namespace {
+
+// Every member set away from its default, so a member missing from the JSON key lists fails.
+PipelineParams Changed() {
+    PipelineParams p;
+    auto& py = p.recon.pyramid;
+    py.working_level = 1;
+    py.downsample_depth_rel = 0.031f;
+    py.bilateral_filter = true;
+    py.bilateral_sigma_px = 2.5f;
+    py.bilateral_sigma_m = 0.04f;
+    py.normal_radius_px = 3;
+    py.normal_depth_rel = 0.06f;
+    py.normal_min_samples = 7;
+    py.depth_min_m = 0.2f;
+    py.depth_max_m = 4.5f;
+    auto& s = p.recon.segmentation;
+    s.normal_dot_min = 0.97f;
+    s.normal_dot_min_fine = 0.985f;
+    s.convex_normal_dot_min = 0.9f;
+    s.concavity_tolerance_rel = 0.003f;
+    s.plane_dist_rel = 0.02f;
+    s.depth_jump_rel = 0.2f;
+    s.eight_connected = true;
+    s.min_region_px = 11;
+    s.edge_fill_iterations = 3;
+    auto& f = p.recon.fusion;
+    f.index_map_scale = 2;
+    f.assoc_depth_rel = 0.04f;
+    f.assoc_depth_abs_m = 0.02f;
+    f.assoc_normal_dot_min = 0.3f;
+    f.confidence_max = 50.0f;
+    f.stable_confidence = 3.0f;
+    f.unstable_timeout_frames = 31;
+    f.radius_scale = 0.8f;
+    auto& pr = p.recon.propagation;
+    pr.overlap_ratio_min = 0.4f;
+    pr.overlap_px_min = 5;
+    pr.merge_ratio_min = 0.35f;
+    pr.merge_confidence = 4;
+    pr.label_confidence_max = 11.0f;
+    auto& g = p.graph;
+    g.neighbour_inflation_m = 0.25f;
+    g.index_cell_m = 0.75f;
+    g.min_surfels = 256;
+    g.refeed_change_ratio = 0.2f;
+    g.refeed_timeout_frames = 30;
+    g.sample_points = 1024;
+    g.min_extent_m = 0.002f;
+    return p;
+}
+
+TEST(PipelineParamsTest, JsonRoundTripKeepsEveryMember) {
+    const PipelineParams in = Changed();
+    const PipelineParams out = PipelineParamsFromJson(PipelineParamsToJson(in));
+    const auto &a = in.recon, &b = out.recon;
+    EXPECT_EQ(b.pyramid.working_level, a.pyramid.working_level);
+    EXPECT_EQ(b.pyramid.downsample_depth_rel, a.pyramid.downsample_depth_rel);
+    EXPECT_EQ(b.pyramid.bilateral_filter, a.pyramid.bilateral_filter);
+    EXPECT_EQ(b.pyramid.bilateral_sigma_px, a.pyramid.bilateral_sigma_px);
+    EXPECT_EQ(b.pyramid.bilateral_sigma_m, a.pyramid.bilateral_sigma_m);
+    EXPECT_EQ(b.pyramid.normal_radius_px, a.pyramid.normal_radius_px);
+    EXPECT_EQ(b.pyramid.normal_depth_rel, a.pyramid.normal_depth_rel);
+    EXPECT_EQ(b.pyramid.normal_min_samples, a.pyramid.normal_min_samples);
+    EXPECT_EQ(b.pyramid.depth_min_m, a.pyramid.depth_min_m);
+    EXPECT_EQ(b.pyramid.depth_max_m, a.pyramid.depth_max_m);
+    EXPECT_EQ(b.segmentation.normal_dot_min, a.segmentation.normal_dot_min);
+    EXPECT_EQ(b.segmentation.normal_dot_min_fine, a.segmentation.normal_dot_min_fine);
+    EXPECT_EQ(b.segmentation.convex_normal_dot_min, a.segmentation.convex_normal_dot_min);
+    EXPECT_EQ(b.segmentation.concavity_tolerance_rel, a.segmentation.concavity_tolerance_rel);
+    EXPECT_EQ(b.segmentation.plane_dist_rel, a.segmentation.plane_dist_rel);
+    EXPECT_EQ(b.segmentation.depth_jump_rel, a.segmentation.depth_jump_rel);
+    EXPECT_EQ(b.segmentation.eight_connected, a.segmentation.eight_connected);
+    EXPECT_EQ(b.segmentation.min_region_px, a.segmentation.min_region_px);
+    EXPECT_EQ(b.segmentation.edge_fill_iterations, a.segmentation.edge_fill_iterations);
+    EXPECT_EQ(b.fusion.index_map_scale, a.fusion.index_map_scale);
+    EXPECT_EQ(b.fusion.assoc_depth_rel, a.fusion.assoc_depth_rel);
+    EXPECT_EQ(b.fusion.assoc_depth_abs_m, a.fusion.assoc_depth_abs_m);
+    EXPECT_EQ(b.fusion.assoc_normal_dot_min, a.fusion.assoc_normal_dot_min);
+    EXPECT_EQ(b.fusion.confidence_max, a.fusion.confidence_max);
+    EXPECT_EQ(b.fusion.stable_confidence, a.fusion.stable_confidence);
+    EXPECT_EQ(b.fusion.unstable_timeout_frames, a.fusion.unstable_timeout_frames);
+    EXPECT_EQ(b.fusion.radius_scale, a.fusion.radius_scale);
+    EXPECT_EQ(b.propagation.overlap_ratio_min, a.propagation.overlap_ratio_min);
+    EXPECT_EQ(b.propagation.overlap_px_min, a.propagation.overlap_px_min);
+    EXPECT_EQ(b.propagation.merge_ratio_min, a.propagation.merge_ratio_min);
+    EXPECT_EQ(b.propagation.merge_confidence, a.propagation.merge_confidence);
+    EXPECT_EQ(b.propagation.label_confidence_max, a.propagation.label_confidence_max);
+    const auto &ga = in.graph, &gb = out.graph;
+    EXPECT_EQ(gb.neighbour_inflation_m, ga.neighbour_inflation_m);
+    EXPECT_EQ(gb.index_cell_m, ga.index_cell_m);
+    EXPECT_EQ(gb.min_surfels, ga.min_surfels);
+    EXPECT_EQ(gb.refeed_change_ratio, ga.refeed_change_ratio);
+    EXPECT_EQ(gb.refeed_timeout_frames, ga.refeed_timeout_frames);
+    EXPECT_EQ(gb.sample_points, ga.sample_points);
+    EXPECT_EQ(gb.min_extent_m, ga.min_extent_m);
+    EXPECT_EQ(PipelineParamsToJson(out), PipelineParamsToJson(in));
+}
+
+TEST(PipelineParamsTest, MissingKeysKeepDefaultsAndBadJsonThrows) {
+    const PipelineParams p = PipelineParamsFromJson(R"({"graph": {"min_surfels": 100}})");
+    EXPECT_EQ(p.graph.min_surfels, 100);
+    EXPECT_EQ(p.graph.refeed_timeout_frames, 60);
+    EXPECT_EQ(p.recon.pyramid.working_level, 2);
+    EXPECT_EQ(PipelineParamsToJson(PipelineParamsFromJson("{}")),
+              PipelineParamsToJson(PipelineParams{}));
+    EXPECT_THROW(PipelineParamsFromJson("{not json"), InputError);
+    EXPECT_THROW(PipelineParamsFromJson(R"({"graph": {"min_surfels": "many"}})"), InputError);
+}
+
+}  // namespace
+}  // namespace sgf::pipeline
