@@ -27,7 +27,8 @@ demo: build
 	mkdir -p out/demo
 	$(SGFUSION) synth --out out/demo/synth --scenes 1 --seed 1
 	$(SGFUSION) info $(DEMO_SCENE)
-	$(SGFUSION) snapshot $(DEMO_SCENE) --out out/demo/synthetic.png --frames 30 --frame-step 30
+	$(SGFUSION) run $(DEMO_SCENE) --out out/demo/run --no-gnn
+	$(SGFUSION) snapshot $(DEMO_SCENE) --out out/demo/segments.png --mode segments
 	$(SGFUSION) snapshot $(SAMPLE) --out out/demo/snapshot.png
 
 # Every test through CTest; a virtual X server lets the window tests run headless.
@@ -37,7 +38,8 @@ test: build
 # The README's pictures, made by the project's own commands.
 screenshots: build
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/demo-snapshot.png
-	$(SGFUSION) synth --out out/screenshots/synth --scenes 4 --seed 11 --frames 300
+	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/kitchen-segments.png --mode segments
+	$(SGFUSION) synth --out out/screenshots/synth --scenes 4 --seed 6 --frames 300
 	$(SGFUSION) synth --contact-sheet out/screenshots/synth --out screenshots/synth-contact-sheet.png --per-scene 3
 
 format:
