@@ -10,7 +10,8 @@ namespace sgf::recon {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PyramidParams, working_level, downsample_depth_rel,
                                                 bilateral_filter, bilateral_sigma_px,
                                                 bilateral_sigma_m, normal_radius_px,
-                                                normal_depth_rel, normal_min_samples, depth_min_m,
+                                                normal_depth_rel, normal_window_switch_ratio,
+                                                vertex_on_plane, normal_min_samples, depth_min_m,
                                                 depth_max_m)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SegmentationParams, normal_dot_min,
                                                 normal_dot_min_fine, convex_normal_dot_min,
@@ -23,7 +24,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(FusionParams, index_map_scale, a
                                                 unstable_timeout_frames, radius_scale)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PropagationParams, overlap_ratio_min,
                                                 overlap_px_min, merge_ratio_min, merge_confidence,
-                                                label_confidence_max)
+                                                merge_label_share_min, new_segment_px_min,
+                                                split_region_px_min, label_confidence_max)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ReconParams, pyramid, segmentation, fusion,
                                                 propagation)
 }  // namespace sgf::recon

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -18,20 +19,6 @@ void EnsureSize(Image<T>* image, int width, int height, const T& fill = T{}) {
 
 void EnsureSize(Image<Eigen::Vector3f>* image, int width, int height) {
     EnsureSize(image, width, height, Eigen::Vector3f(Eigen::Vector3f::Zero()));
-}
-
-// Solves the 3x3 symmetric system [a b c; b d e; c e f] x = r by Cramer's rule; false when it is
-// (nearly) singular, i.e. the window's pixels do not span a plane.
-bool Solve3(const double m[6], const double r[3], double x[3]) {
-    const double a = m[0], b = m[1], c = m[2], d = m[3], e = m[4], f = m[5];
-    const double c00 = d * f - e * e, c01 = c * e - b * f, c02 = b * e - c * d;
-    const double det = a * c00 + b * c01 + c * c02;
-    if (std::abs(det) < 1e-9) return false;
-    const double c11 = a * f - c * c, c12 = b * c - a * e, c22 = a * d - b * b;
-    x[0] = (c00 * r[0] + c01 * r[1] + c02 * r[2]) / det;
-    x[1] = (c01 * r[0] + c11 * r[1] + c12 * r[2]) / det;
-    x[2] = (c02 * r[0] + c12 * r[1] + c22 * r[2]) / det;
-    return true;
 }
 
 // The general case of a 2x2 block: invalid children or children at different depths.
@@ -168,18 +155,73 @@ void FramePreprocessor::Process(const RgbdFrame& frame, FrameGeometry* out) {
 // ---------------------------------------------------------------------------------------------
 
 // A plane n.X = d seen through pixel ray (u', v', 1) has inverse depth 1/z = (n / d).(u', v', 1),
-// linear in the pixel coordinates. A least-squares fit of 1/z over the window therefore recovers
+// linear in the pixel coordinates. A least-squares fit of 1/z over a window therefore recovers
 // the plane exactly and averages Kinect's depth quantisation over (2r+1)^2 samples.
+//
+// A window centred on a pixel next to a crease or an occluding contour mixes two surfaces, and
+// its normal turns gradually across the crease (no neighbouring pair differs much, so edges
+// leak). Each pixel therefore takes the best of the windows that contain it: the centred one and
+// the eight shifted by r along the axes and diagonals, the one whose fit has the smallest mean
+// squared residual. Pixels next to a crease get a window on their side of it, and normals change
+// abruptly there. All window fits come from summed-area tables of the fit moments, O(1) each.
 void FramePreprocessor::ComputeNormals(FrameGeometry* out) {
     const int w = out->width(), h = out->height(), r = params_.normal_radius_px;
     const CameraIntrinsics& k = out->intrinsics;
     EnsureSize(&out->vertex_camera, w, h);
     EnsureSize(&out->normal_camera, w, h);
-    EnsureSize(&inv_depth_, w, h);
     const DepthImage& depth = out->depth_m;
-    for (std::size_t i = 0; i < depth.size(); ++i) {
-        const float z = depth.data()[i];
-        inv_depth_.data()[i] = z > 0.0f ? 1.0f / z : 0.0f;
+    // Summed-area tables (with a zero first row and column) of the moments of valid pixels:
+    // 1, x, y, xx, xy, yy, q, xq, yq, qq with q = 1/z (pixel coordinates relative to the centre).
+    constexpr int kMoments = 10;
+    const int sw = w + 1;
+    sat_.assign(static_cast<std::size_t>(sw) * (h + 1) * kMoments, 0.0);
+    const double ox = 0.5 * (w - 1), oy = 0.5 * (h - 1);
+    for (int y = 0; y < h; ++y) {
+        double row_sum[kMoments] = {};
+        const float* drow = depth.row(y);
+        const double* above = sat_.data() + static_cast<std::size_t>(y) * sw * kMoments;
+        double* cur = sat_.data() + static_cast<std::size_t>(y + 1) * sw * kMoments;
+        for (int x = 0; x < w; ++x) {
+            const float z = drow[x];
+            if (z > 0.0f) {
+                const double px = x - ox, py = y - oy, q = 1.0 / z;
+                const double m[kMoments] = {1.0,     px, py,     px * px, px * py,
+                                            py * py, q,  px * q, py * q,  q * q};
+                for (int c = 0; c < kMoments; ++c) row_sum[c] += m[c];
+            }
+            double* cell = cur + static_cast<std::size_t>(x + 1) * kMoments;
+            const double* up = above + static_cast<std::size_t>(x + 1) * kMoments;
+            for (int c = 0; c < kMoments; ++c) cell[c] = up[c] + row_sum[c];
+        }
+    }
+    // The fit of the window centred on every pixel: q = a x + b y + c and its mean squared
+    // residual per degree of freedom (infinite when the window has no usable fit).
+    window_fit_.resize(static_cast<std::size_t>(w) * h);
+    for (int y = 0; y < h; ++y) {
+        const int y0 = std::max(y - r, 0), y1 = std::min(y + r, h - 1) + 1;
+        for (int x = 0; x < w; ++x) {
+            WindowFit& fit = window_fit_[static_cast<std::size_t>(y) * w + x];
+            fit.mse = std::numeric_limits<float>::infinity();
+            const int x0 = std::max(x - r, 0), x1 = std::min(x + r, w - 1) + 1;
+            const double* a00 = sat_.data() + (static_cast<std::size_t>(y0) * sw + x0) * kMoments;
+            const double* a01 = sat_.data() + (static_cast<std::size_t>(y0) * sw + x1) * kMoments;
+            const double* a10 = sat_.data() + (static_cast<std::size_t>(y1) * sw + x0) * kMoments;
+            const double* a11 = sat_.data() + (static_cast<std::size_t>(y1) * sw + x1) * kMoments;
+            double m[kMoments];
+            for (int c = 0; c < kMoments; ++c) m[c] = a11[c] - a01[c] - a10[c] + a00[c];
+            const double n = m[0];
+            if (n < params_.normal_min_samples) continue;
+            const double mx = m[1] / n, my = m[2] / n, mq = m[6] / n;
+            const double cxx = m[3] - m[1] * mx, cxy = m[4] - m[1] * my, cyy = m[5] - m[2] * my;
+            const double cxq = m[7] - m[1] * mq, cyq = m[8] - m[2] * mq, cqq = m[9] - m[6] * mq;
+            const double det = cxx * cyy - cxy * cxy;
+            if (!(det > 1e-6 * (cxx + cyy) * (cxx + cyy))) continue;  // collinear samples
+            const double a = (cyy * cxq - cxy * cyq) / det, b = (cxx * cyq - cxy * cxq) / det;
+            fit.a = a;
+            fit.b = b;
+            fit.c = mq - a * mx - b * my;
+            fit.mse = static_cast<float>(std::max(cqq - a * cxq - b * cyq, 0.0) / (n - 3.0));
+        }
     }
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
@@ -190,36 +232,40 @@ void FramePreprocessor::ComputeNormals(FrameGeometry* out) {
                 z0 > 0.0f ? Eigen::Vector3f(k.Backproject(x, y, z0).cast<float>())
                           : Eigen::Vector3f::Zero();
             if (z0 <= 0.0f) continue;
-            const float tol = params_.normal_depth_rel * z0, w0 = inv_depth_.at(x, y);
-            // Window offsets are small integers: their moments are exact in int.
-            int suu = 0, suv = 0, su = 0, svv = 0, sv = 0, n = 0;
-            float ru = 0.0f, rv = 0.0f, r1 = 0.0f;
-            for (int dy = std::max(-r, -y); dy <= std::min(r, h - 1 - y); ++dy) {
-                const float* row = depth.row(y + dy);
-                const float* irow = inv_depth_.row(y + dy);
-                for (int dx = std::max(-r, -x); dx <= std::min(r, w - 1 - x); ++dx) {
-                    const float z = row[x + dx];
-                    if (z <= 0.0f || std::abs(z - z0) > tol) continue;
-                    const float iw = irow[x + dx] - w0;
-                    suu += dx * dx, suv += dx * dy, su += dx;
-                    svv += dy * dy, sv += dy, ++n;
-                    ru += iw * static_cast<float>(dx), rv += iw * static_cast<float>(dy);
-                    r1 += iw;
+            // A shifted window replaces the centred one only when it fits clearly better.
+            const WindowFit* centre = &window_fit_[static_cast<std::size_t>(y) * w + x];
+            const WindowFit* best = centre;
+            for (int sy = -r; sy <= r; sy += r) {
+                const int cy = y + sy;
+                if (cy < 0 || cy >= h) continue;
+                for (int sx = -r; sx <= r; sx += r) {
+                    const int cx = x + sx;
+                    if (cx < 0 || cx >= w) continue;
+                    const WindowFit& f = window_fit_[static_cast<std::size_t>(cy) * w + cx];
+                    if (f.mse < best->mse) best = &f;
                 }
             }
-            if (n < params_.normal_min_samples) continue;
-            const double m[6] = {double(suu), double(suv), double(su),
-                                 double(svv), double(sv),  double(n)};
-            const double rhs[3] = {ru, rv, r1};
-            double abc[3];
-            if (!Solve3(m, rhs, abc)) continue;
-            const double A = abc[0] * k.fx, B = abc[1] * k.fy;
-            const double C = abc[2] + w0 - A * (x - k.cx) / k.fx - B * (y - k.cy) / k.fy;
+            if (best != centre && best->mse * params_.normal_window_switch_ratio > centre->mse)
+                best = centre;
+            if (!(best->mse < std::numeric_limits<float>::infinity())) continue;
+            // The pixel must lie on the chosen plane (else it is an outlier or a thin
+            // structure the window does not describe).
+            const double px = x - ox, py = y - oy;
+            const double q_fit = best->a * px + best->b * py + best->c;
+            if (!(q_fit > 0.0) || std::abs(1.0 / q_fit - z0) > params_.normal_depth_rel * z0)
+                continue;
+            // q = A (x - cx) / fx + B (y - cy) / fy + C in normalised image coordinates.
+            const double A = best->a * k.fx, B = best->b * k.fy;
+            const double C = q_fit - A * (x - k.cx) / k.fx - B * (y - k.cy) / k.fy;
             const Eigen::Vector3d plane(A, B, C);
             const double norm = plane.norm();
             if (!(norm > 0.0)) continue;
             // (A, B, C) = n / d points away from the camera (its dot with the vertex is 1).
             n_out = (-plane / norm).cast<float>();
+            if (params_.vertex_on_plane) {
+                out->vertex_camera.at(x, y) =
+                    Eigen::Vector3f(k.Backproject(x, y, 1.0 / q_fit).cast<float>());
+            }
         }
     }
 }

@@ -56,7 +56,14 @@ private:
     std::vector<DepthImage> depth_levels_;  ///< levels 1..working (index 0 unused)
     std::vector<ColorImage> color_levels_;
     const DepthImage* input_depth_ = nullptr;
-    DepthImage inv_depth_;  ///< 1 / depth at the working level, 0 = invalid
+    /// Plane fit of the window centred on a pixel: 1/z = a x + b y + c (x, y relative to the
+    /// image centre) with its mean squared residual (infinite: no fit).
+    struct WindowFit {
+        double a = 0.0, b = 0.0, c = 0.0;
+        float mse = 0.0f;
+    };
+    std::vector<double> sat_;            ///< summed-area tables of the fit moments
+    std::vector<WindowFit> window_fit_;  ///< per pixel, the fit of the window centred on it
 };
 
 }  // namespace sgf::recon

@@ -57,15 +57,18 @@ void FrameSegmenter::ComputeEdges(const FrameGeometry& g) {
                         edge = 1;
                         break;
                     }
-                    const float d = (g.vertex_camera.data()[j] - vi).dot(ni);
-                    if (std::abs(d) > plane_tol) {
+                    const Eigen::Vector3f dv = g.vertex_camera.data()[j] - vi;
+                    const Eigen::Vector3f& nj = g.normal_camera.data()[j];
+                    const float d = std::max(std::abs(dv.dot(ni)), std::abs(dv.dot(nj)));
+                    if (d > plane_tol) {
                         edge = 1;
                         break;
                     }
-                    const Eigen::Vector3f& nj = g.normal_camera.data()[j];
                     if (nj.squaredNorm() == 0.0f) continue;
                     const float dot = ni.dot(nj);
-                    edge = d > concave_tol ? dot < dot_min : dot < params_.convex_normal_dot_min;
+                    const float concavity = (nj - ni).dot(dv);
+                    edge = concavity < -concave_tol ? dot < dot_min
+                                                    : dot < params_.convex_normal_dot_min;
                 }
             }
             edges_.data()[i] = edge;

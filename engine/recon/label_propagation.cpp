@@ -47,14 +47,20 @@ void LabelPropagator::CountOverlaps(const Image<int>& regions, int region_count,
     if (overlaps_.size() < n) overlaps_.resize(n);
     for (std::size_t r = 0; r < n; ++r) overlaps_[r].clear();
     associated_.assign(n, 0);
+    for (std::int32_t l : seen_labels_) label_pixels_[static_cast<std::size_t>(l)] = 0;
+    seen_labels_.clear();
+    if (label_pixels_.size() < parent_.size()) label_pixels_.resize(parent_.size(), 0);
     const auto& labels = map.raw_labels();
+    region_px_.assign(n, 0);
     for (std::size_t p = 0; p < regions.size(); ++p) {
         const int r = regions.data()[p];
+        ++region_px_[static_cast<std::size_t>(r)];
         const std::int32_t s = pixels.surfel.data()[p];
         if (r == 0 || s < 0 || pixels.is_new.data()[p]) continue;
         const std::int32_t l = labels[static_cast<std::size_t>(s)];
         if (l == 0) continue;
         ++associated_[static_cast<std::size_t>(r)];
+        if (label_pixels_[static_cast<std::size_t>(l)]++ == 0) seen_labels_.push_back(l);
         auto& list = overlaps_[static_cast<std::size_t>(r)];
         auto it =
             std::find_if(list.begin(), list.end(), [l](const Overlap& o) { return o.label == l; });
@@ -66,32 +72,82 @@ void LabelPropagator::CountOverlaps(const Image<int>& regions, int region_count,
     }
 }
 
-std::int32_t LabelPropagator::ChooseLabel(int region, SurfelMap* map,
-                                          std::vector<std::pair<int, int>>* votes) {
-    auto& list = overlaps_[static_cast<std::size_t>(region)];
+bool LabelPropagator::Qualifies(int region, const Overlap& o) const {
     const float assoc = static_cast<float>(associated_[static_cast<std::size_t>(region)]);
-    Overlap* best = nullptr;
-    for (Overlap& o : list) {
-        if (best == nullptr || o.pixels > best->pixels ||
-            (o.pixels == best->pixels && o.label < best->label))
-            best = &o;
+    return o.pixels >= params_.overlap_px_min &&
+           static_cast<float>(o.pixels) >= params_.overlap_ratio_min * assoc;
+}
+
+// Each label goes to at most one large region per frame: regions claim labels in order of
+// overlap (most associated pixels first), and a region of split_region_px_min pixels or more
+// whose labels are all taken by bigger overlaps starts a new segment (smaller regions share the
+// taken label). A label seen in two large regions separated by edges is thereby split
+// rather than spread over both (a leak in an earlier frame does not stay baked in), and its
+// surfels in the other region move to that region's label as their confidence runs out.
+void LabelPropagator::ChooseLabels(int region_count, SurfelMap* map,
+                                   std::vector<std::pair<int, int>>* votes) {
+    claims_.clear();
+    for (int r = 1; r <= region_count; ++r) {
+        auto& list = overlaps_[static_cast<std::size_t>(r)];
+        std::sort(list.begin(), list.end(), [](const Overlap& a, const Overlap& b) {
+            return a.pixels > b.pixels || (a.pixels == b.pixels && a.label < b.label);
+        });
+        if (!list.empty() && Qualifies(r, list.front()))
+            claims_.emplace_back(list.front().pixels, r);
     }
-    if (best != nullptr && best->pixels >= params_.overlap_px_min &&
-        static_cast<float>(best->pixels) >= params_.overlap_ratio_min * assoc) {
+    std::sort(claims_.begin(), claims_.end(), [](const auto& a, const auto& b) {
+        return a.first > b.first || (a.first == b.first && a.second < b.second);
+    });
+    taken_.clear();
+    for (const auto& claim : claims_) {
+        const int r = claim.second;
+        for (const Overlap& o : overlaps_[static_cast<std::size_t>(r)]) {
+            if (!Qualifies(r, o)) break;  // sorted by pixels: the rest do not qualify either
+            // Small regions (noise fragments of a segment) share a taken label.
+            if (region_px_[static_cast<std::size_t>(r)] >= params_.split_region_px_min &&
+                std::find(taken_.begin(), taken_.end(), o.label) != taken_.end())
+                continue;
+            taken_.push_back(o.label);
+            region_label_[static_cast<std::size_t>(r)] = o.label;
+            break;
+        }
+    }
+    for (int r = 1; r <= region_count; ++r) {
+        std::int32_t& chosen = region_label_[static_cast<std::size_t>(r)];
+        if (chosen == 0) {
+            // Too small to start a segment: its surfels stay unlabelled until a bigger region
+            // covers them (boundary slivers would otherwise become tiny mixed segments).
+            if (region_px_[static_cast<std::size_t>(r)] < params_.new_segment_px_min) continue;
+            const auto label = static_cast<std::int32_t>(map->NewSegment().value());
+            parent_.resize(static_cast<std::size_t>(label) + 1);
+            parent_[static_cast<std::size_t>(label)] = label;
+            created_.push_back(label);
+            chosen = label;
+            continue;
+        }
+        // A second label shares the region when it covers a good part of the region; the pair
+        // votes for a merge only when the region also holds most of both labels as seen in this
+        // frame (a region that leaks into a corner of another segment does not vote).
+        auto& list = overlaps_[static_cast<std::size_t>(r)];
+        const float assoc = static_cast<float>(associated_[static_cast<std::size_t>(r)]);
+        const float share = params_.merge_label_share_min;
+        const Overlap* best = nullptr;
+        for (const Overlap& o : list) {
+            if (o.label == chosen) best = &o;
+        }
+        const bool best_inside =
+            static_cast<float>(best->pixels) >= share * static_cast<float>(LabelPixels(chosen));
         for (Overlap& o : list) {
-            if (&o == best || o.pixels < params_.overlap_px_min ||
+            if (o.label == chosen || o.pixels < params_.overlap_px_min ||
                 static_cast<float>(o.pixels) < params_.merge_ratio_min * assoc)
                 continue;
-            votes->emplace_back(best->label, o.label);
             o.merge_candidate = true;
+            has_candidates_[static_cast<std::size_t>(r)] = 1;
+            if (best_inside &&
+                static_cast<float>(o.pixels) >= share * static_cast<float>(LabelPixels(o.label)))
+                votes->emplace_back(chosen, o.label);
         }
-        return best->label;
     }
-    const auto label = static_cast<std::int32_t>(map->NewSegment().value());
-    parent_.resize(static_cast<std::size_t>(label) + 1);
-    parent_[static_cast<std::size_t>(label)] = label;
-    created_.push_back(label);
-    return label;
 }
 
 void LabelPropagator::Merge(const std::vector<std::pair<int, int>>& votes, SurfelMap* map,
@@ -102,6 +158,19 @@ void LabelPropagator::Merge(const std::vector<std::pair<int, int>>& votes, Surfe
     for (const auto& [a, b] : votes) keys.push_back(PairKey(a, b));
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    // Pending pairs seen in this frame without sharing a region start over: a merge needs
+    // merge_confidence frames in a row where the two are seen together.
+    for (auto it = merge_votes_.begin(); it != merge_votes_.end();) {
+        const std::int32_t a = Root(static_cast<std::int32_t>(it->first >> 32));
+        const std::int32_t b = Root(static_cast<std::int32_t>(it->first & 0xffffffffu));
+        const bool voted = std::binary_search(keys.begin(), keys.end(), it->first);
+        if (a == b || (!voted && LabelPixels(a) >= params_.overlap_px_min &&
+                       LabelPixels(b) >= params_.overlap_px_min)) {
+            it = merge_votes_.erase(it);
+        } else {
+            ++it;
+        }
+    }
     bool merged = false;
     for (std::uint64_t key : keys) {
         int& count = merge_votes_[key];
@@ -125,6 +194,48 @@ void LabelPropagator::Merge(const std::vector<std::pair<int, int>>& votes, Surfe
     std::vector<std::int32_t> root(parent_.size());
     for (std::size_t l = 0; l < root.size(); ++l) root[l] = Root(static_cast<std::int32_t>(l));
     map->RemapLabels(root);
+}
+
+int LabelPropagator::LabelPixels(std::int32_t label) const {
+    const auto l = static_cast<std::size_t>(label);
+    return label > 0 && l < label_pixels_.size() ? label_pixels_[l] : 0;
+}
+
+// In a region shared by several labels, new surfels take the label of the nearest pixel (in
+// steps within the region) whose surfel already carries one of them, rather than the region's
+// label: a region that spans two segments until they merge does not grow one into the other.
+void LabelPropagator::SpreadLocalLabels(const Image<int>& regions, const PixelSurfels& pixels,
+                                        const SurfelMap& map) {
+    const int w = regions.width(), h = regions.height();
+    if (local_label_.width() != w || local_label_.height() != h) {
+        local_label_ = Image<std::int32_t>(w, h);
+    }
+    std::fill(local_label_.pixels().begin(), local_label_.pixels().end(), 0);
+    queue_.clear();
+    const auto& labels = map.raw_labels();
+    std::int32_t* local = local_label_.data();
+    for (int p = 0; p < w * h; ++p) {
+        const int r = regions.data()[p];
+        if (r == 0 || !has_candidates_[static_cast<std::size_t>(r)]) continue;
+        const std::int32_t s = pixels.surfel.data()[p];
+        if (s < 0 || pixels.is_new.data()[p]) continue;
+        const std::int32_t l = labels[static_cast<std::size_t>(s)];
+        if (l == 0) continue;
+        if (l != region_label_[static_cast<std::size_t>(r)] && !IsMergeCandidate(r, l)) continue;
+        local[p] = l;
+        queue_.push_back(p);
+    }
+    for (std::size_t head = 0; head < queue_.size(); ++head) {
+        const int p = queue_[head];
+        const int x = p % w, y = p / w, r = regions.data()[p];
+        const int nb[4] = {x > 0 ? p - 1 : -1, x + 1 < w ? p + 1 : -1, y > 0 ? p - w : -1,
+                           y + 1 < h ? p + w : -1};
+        for (int q : nb) {
+            if (q < 0 || local[q] != 0 || regions.data()[q] != r) continue;
+            local[q] = local[p];
+            queue_.push_back(q);
+        }
+    }
 }
 
 bool LabelPropagator::IsMergeCandidate(int region, std::int32_t label) const {
@@ -153,6 +264,11 @@ void LabelPropagator::AssignSurfels(const Image<int>& regions, const PixelSurfel
             continue;
         }
         const std::int32_t target = region_label_[static_cast<std::size_t>(r)];
+        if (target == 0) {
+            Touch(current);
+            segment_ids->data()[p] = current;
+            continue;
+        }
         if (current != target && !pixels.is_new.data()[p] && IsMergeCandidate(r, current)) {
             // Keep the label until the merge vote decides; relabelling now would hide the
             // overlap that the vote counts.
@@ -161,7 +277,8 @@ void LabelPropagator::AssignSurfels(const Image<int>& regions, const PixelSurfel
             continue;
         }
         if (pixels.is_new.data()[p] || current == 0) {
-            map->SetLabel(i, SegmentId(target), 1.0f);
+            const std::int32_t local = local_label_.data()[p];
+            map->SetLabel(i, SegmentId(local != 0 ? Root(local) : target), 1.0f);
         } else if (current == target) {
             map->SetLabelConfidence(i, std::min(confs[i] + 1.0f, params_.label_confidence_max));
         } else if (confs[i] - 1.0f <= 0.0f) {
@@ -193,13 +310,13 @@ PropagationStats LabelPropagator::Process(const Image<int>& regions, int region_
     PropagationStats stats;
     CountOverlaps(regions, region_count, pixels, *map);
     region_label_.assign(static_cast<std::size_t>(region_count) + 1, 0);
+    has_candidates_.assign(static_cast<std::size_t>(region_count) + 1, 0);
     std::vector<std::pair<int, int>> votes;
-    for (int r = 1; r <= region_count; ++r) {
-        region_label_[static_cast<std::size_t>(r)] = ChooseLabel(r, map, &votes);
-    }
+    ChooseLabels(region_count, map, &votes);
     stats.new_segments = static_cast<int>(created_.size());
     Merge(votes, map, events, &stats);
     for (auto& l : region_label_) l = Root(l);
+    SpreadLocalLabels(regions, pixels, *map);
     AssignSurfels(regions, pixels, map, segment_ids);
 
     for (std::int32_t l : created_) {

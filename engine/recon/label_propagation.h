@@ -43,20 +43,32 @@ private:
     };
     void CountOverlaps(const Image<int>& regions, int region_count, const PixelSurfels& pixels,
                        const SurfelMap& map);
-    std::int32_t ChooseLabel(int region, SurfelMap* map, std::vector<std::pair<int, int>>* votes);
+    void ChooseLabels(int region_count, SurfelMap* map, std::vector<std::pair<int, int>>* votes);
+    bool Qualifies(int region, const Overlap& o) const;
     void Merge(const std::vector<std::pair<int, int>>& pairs, SurfelMap* map,
                std::vector<SegmentEvent>* events, PropagationStats* stats);
     void AssignSurfels(const Image<int>& regions, const PixelSurfels& pixels, SurfelMap* map,
                        Image<int>* segment_ids);
+    void SpreadLocalLabels(const Image<int>& regions, const PixelSurfels& pixels,
+                           const SurfelMap& map);
+    int LabelPixels(std::int32_t label) const;
     bool IsMergeCandidate(int region, std::int32_t label) const;
     std::int32_t Root(std::int32_t label) const;
     void Touch(std::int32_t label);
 
     PropagationParams params_;
-    std::vector<std::vector<Overlap>> overlaps_;          ///< per region: labels it overlaps
-    std::vector<int> associated_;                         ///< per region: associated pixels
-    std::vector<std::int32_t> region_label_;              ///< per region: chosen global label
-    mutable std::vector<std::int32_t> parent_{0};         ///< disjoint set over labels
+    std::vector<std::vector<Overlap>> overlaps_;  ///< per region: labels it overlaps
+    std::vector<int> associated_;                 ///< per region: associated pixels
+    std::vector<int> region_px_;                  ///< per region: pixels
+    std::vector<int> label_pixels_;               ///< per label: associated pixels
+    std::vector<std::int32_t> seen_labels_;       ///< labels with label_pixels_ > 0
+    std::vector<std::uint8_t> has_candidates_;    ///< per region: shares labels
+    Image<std::int32_t> local_label_;             ///< per pixel: nearest label in region
+    std::vector<int> queue_;
+    std::vector<std::pair<int, int>> claims_;      ///< (pixels, region) of each region's best label
+    std::vector<std::int32_t> taken_;              ///< labels given to a region in this frame
+    std::vector<std::int32_t> region_label_;       ///< per region: chosen global label
+    mutable std::vector<std::int32_t> parent_{0};  ///< disjoint set over labels
     std::unordered_map<std::uint64_t, int> merge_votes_;  ///< (low << 32 | high) -> frames
     std::vector<std::int32_t> touched_stamp_;             ///< per label: last frame it changed + 1
     std::vector<std::int32_t> touched_;                   ///< labels changed in this frame

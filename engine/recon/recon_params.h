@@ -13,11 +13,17 @@ struct PyramidParams {
     float bilateral_sigma_px = 1.5f;     ///< spatial sigma of the bilateral filter, working pixels
     float bilateral_sigma_m = 0.03f;     ///< range sigma of the bilateral filter, metres
     int normal_radius_px = 2;            ///< normals fit a plane over (2r+1)^2 working pixels, >= 1
-    float normal_depth_rel = 0.05f;      ///< window pixels further than this share of the centre
-                                         ///< depth are left out of the normal fit, (0,1]
-    int normal_min_samples = 6;          ///< fewer valid window pixels: no normal, >= 3
-    float depth_min_m = 0.1f;            ///< working-level depth below this is invalid, metres
-    float depth_max_m = 5.0f;            ///< working-level depth beyond this is invalid, metres
+    float normal_depth_rel = 0.05f;      ///< a pixel further than this share of its depth from
+                                         ///< its chosen window's plane gets no normal, (0,1]
+    float normal_window_switch_ratio = 2.0f;  ///< a pixel takes the best-fitting of the 9
+                                              ///< windows around it instead of the centred one
+                                              ///< only when its mean squared residual is this
+                                              ///< many times smaller, >= 1
+    bool vertex_on_plane = true;  ///< the vertex is the pixel's ray through its fitted plane
+                                  ///< (denoised depth); false: the measured depth
+    int normal_min_samples = 6;   ///< fewer valid window pixels: no normal, >= 3
+    float depth_min_m = 0.1f;     ///< working-level depth below this is invalid, metres
+    float depth_max_m = 5.0f;     ///< working-level depth beyond this is invalid, metres
 };
 
 /// Geometric frame segmentation: edges, region growing, small-region removal.
@@ -26,17 +32,18 @@ struct SegmentationParams {
     float normal_dot_min_fine = 0.99f;       ///< the same at working levels 0 and 1, [-1,1]
     float convex_normal_dot_min = 0.95f;     ///< convex edge below this normal dot product; -1 =
                                              ///< convex corners never cut, [-1,1]
-    float concavity_tolerance_rel = 0.002f;  ///< a neighbour counts as concave only when it lies
-                                             ///< this share of the depth in front of the tangent
-                                             ///< plane (noise margin), >= 0
-    float plane_dist_rel = 0.01f;  ///< depth edge when a neighbour is further than this times z^2
-                                   ///< (z in metres) from the tangent plane, 1/m, > 0
-    float depth_jump_rel = 0.1f;   ///< depth edge when neighbouring depths differ by more than
-                                   ///< this share, (0,1]
-    bool eight_connected = false;  ///< region growing over 8 neighbours instead of 4
-    int min_region_px = 10;        ///< smaller regions are unlabelled (0), working pixels, >= 1
-    int edge_fill_iterations = 2;  ///< edge pixels join the best adjacent region this many
-                                   ///< pixels deep, >= 0
+    float concavity_tolerance_rel = 0.001f;  ///< a pixel pair counts as concave only when
+                                             ///< (n_i - n_j).(v_i - v_j) < -this * z_i (metres;
+                                             ///< noise margin), >= 0
+    float plane_dist_rel = 0.002f;  ///< depth edge when either of two neighbours is further than
+                                    ///< this times z^2 (z in metres) from the other's tangent
+                                    ///< plane, 1/m, > 0
+    float depth_jump_rel = 0.1f;    ///< depth edge when neighbouring depths differ by more than
+                                    ///< this share, (0,1]
+    bool eight_connected = false;   ///< region growing over 8 neighbours instead of 4
+    int min_region_px = 30;         ///< smaller regions are unlabelled (0), working pixels, >= 1
+    int edge_fill_iterations = 2;   ///< edge pixels join the best adjacent region this many
+                                    ///< pixels deep, >= 0
 };
 
 /// Projective association and surfel fusion.
@@ -61,8 +68,18 @@ struct PropagationParams {
     int overlap_px_min = 4;              ///< ... and at least this many pixels, >= 1
     float merge_ratio_min = 0.3f;        ///< a second label covering this share of a region's
                                          ///< associated pixels counts as overlapping it, (0,1]
-    int merge_confidence = 3;            ///< labels overlapping one region in this many frames
-                                         ///< merge, >= 1
+    int merge_confidence = 3;            ///< labels sharing one region in this many frames in a
+                                         ///< row (frames where both are seen apart reset the
+                                         ///< count) merge, >= 1
+    float merge_label_share_min = 0.5f;  ///< a region counts as sharing two labels only when it
+                                         ///< holds at least this share of each label's
+                                         ///< associated pixels in the frame, (0,1]
+    int new_segment_px_min = 50;         ///< a region without a label of its own starts a new
+                                         ///< segment only with this many working pixels (else its
+                                         ///< surfels stay unlabelled for now), >= 1
+    int split_region_px_min = 200;       ///< a region of at least this many working pixels
+                                         ///< whose label is taken by a region with more overlap
+                                         ///< starts a new segment; smaller ones share it, >= 1
     float label_confidence_max = 10.0f;  ///< label confidence stops growing here, >= 1
 };
 

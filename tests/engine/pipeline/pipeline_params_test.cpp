@@ -18,6 +18,8 @@ PipelineParams Changed() {
     py.bilateral_sigma_m = 0.04f;
     py.normal_radius_px = 3;
     py.normal_depth_rel = 0.06f;
+    py.normal_window_switch_ratio = 3.5f;
+    py.vertex_on_plane = !py.vertex_on_plane;
     py.normal_min_samples = 7;
     py.depth_min_m = 0.2f;
     py.depth_max_m = 4.5f;
@@ -45,6 +47,9 @@ PipelineParams Changed() {
     pr.overlap_px_min = 5;
     pr.merge_ratio_min = 0.35f;
     pr.merge_confidence = 4;
+    pr.merge_label_share_min = 0.65f;
+    pr.new_segment_px_min = 77;
+    pr.split_region_px_min = 333;
     pr.label_confidence_max = 11.0f;
     auto& g = p.graph;
     g.neighbour_inflation_m = 0.25f;
@@ -68,6 +73,8 @@ TEST(PipelineParamsTest, JsonRoundTripKeepsEveryMember) {
     EXPECT_EQ(b.pyramid.bilateral_sigma_m, a.pyramid.bilateral_sigma_m);
     EXPECT_EQ(b.pyramid.normal_radius_px, a.pyramid.normal_radius_px);
     EXPECT_EQ(b.pyramid.normal_depth_rel, a.pyramid.normal_depth_rel);
+    EXPECT_EQ(b.pyramid.normal_window_switch_ratio, a.pyramid.normal_window_switch_ratio);
+    EXPECT_EQ(b.pyramid.vertex_on_plane, a.pyramid.vertex_on_plane);
     EXPECT_EQ(b.pyramid.normal_min_samples, a.pyramid.normal_min_samples);
     EXPECT_EQ(b.pyramid.depth_min_m, a.pyramid.depth_min_m);
     EXPECT_EQ(b.pyramid.depth_max_m, a.pyramid.depth_max_m);
@@ -92,6 +99,9 @@ TEST(PipelineParamsTest, JsonRoundTripKeepsEveryMember) {
     EXPECT_EQ(b.propagation.overlap_px_min, a.propagation.overlap_px_min);
     EXPECT_EQ(b.propagation.merge_ratio_min, a.propagation.merge_ratio_min);
     EXPECT_EQ(b.propagation.merge_confidence, a.propagation.merge_confidence);
+    EXPECT_EQ(b.propagation.merge_label_share_min, a.propagation.merge_label_share_min);
+    EXPECT_EQ(b.propagation.new_segment_px_min, a.propagation.new_segment_px_min);
+    EXPECT_EQ(b.propagation.split_region_px_min, a.propagation.split_region_px_min);
     EXPECT_EQ(b.propagation.label_confidence_max, a.propagation.label_confidence_max);
     const auto &ga = in.graph, &gb = out.graph;
     EXPECT_EQ(gb.neighbour_inflation_m, ga.neighbour_inflation_m);
