@@ -124,10 +124,7 @@ BenchReport Report(const BenchArgs& args, const pipeline::Pipeline& pipe,
 }
 
 int RunBench(const BenchArgs& args) {
-    if (!args.no_gnn) {
-        std::fprintf(stderr, "sgfusion: error: the network is not available yet (use --no-gnn)\n");
-        return static_cast<int>(ExitCode::kUsage);
-    }
+    if (!args.no_gnn) throw UsageError("the network is not available yet (use --no-gnn)");
     pipeline::PipelineParams params;
     if (args.working_level >= 0) params.recon.pyramid.working_level = args.working_level;
     auto source = io::OpenFrameSource(args.path, args.source);

@@ -1,11 +1,12 @@
 #pragma once
-/// A "frame i/N" status line on a terminal for the sequence-processing commands (run, bench),
+/// A status line ("frame i/N") on a terminal for the long-running commands,
 /// rewritten in place; silent when stderr is a file or a pipe.
 
 #include <unistd.h>
 
 #include <cstddef>
 #include <cstdio>
+#include <string>
 
 namespace sgf::app {
 
@@ -19,8 +20,14 @@ public:
 
     /// Shows "`what` frame done/total" (at most every 8th frame, and the last).
     void Show(const char* what, std::size_t done, std::size_t total) {
-        if (!enabled_ || (done % 8 != 0 && done != total)) return;
-        std::fprintf(stderr, "\r\033[K%s: frame %zu/%zu", what, done, total);
+        if (done % 8 != 0 && done != total) return;
+        ShowText(std::string(what) + ": frame " + std::to_string(done) + "/" +
+                 std::to_string(total));
+    }
+    /// Shows any one-line status text.
+    void ShowText(const std::string& text) {
+        if (!enabled_) return;
+        std::fprintf(stderr, "\r\033[K%s", text.c_str());
         std::fflush(stderr);
         shown_ = true;
     }

@@ -30,10 +30,7 @@ struct RunArgs {
 std::vector<std::uint8_t> Bytes(const std::string& text) { return {text.begin(), text.end()}; }
 
 int RunRun(const RunArgs& args) {
-    if (!args.no_gnn) {
-        std::fprintf(stderr, "sgfusion: error: the network is not available yet (use --no-gnn)\n");
-        return static_cast<int>(ExitCode::kUsage);
-    }
+    if (!args.no_gnn) throw UsageError("the network is not available yet (use --no-gnn)");
     pipeline::PipelineParams params;
     if (args.working_level >= 0) params.recon.pyramid.working_level = args.working_level;
 

@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "app/command.h"
+#include "app/frame_progress.h"
 #include "engine/core/error.h"
 #include "engine/io/image_io.h"
 #include "engine/render/gl_context.h"
@@ -41,29 +42,6 @@ struct SynthArgs {
     bool clean = false;
     int per_scene = 3;
     int max_scenes = 4;
-};
-
-// One status line on a terminal, rewritten in place; nothing when stderr is a file or pipe.
-class ProgressLine {
-public:
-    ProgressLine() : enabled_(isatty(STDERR_FILENO) == 1) {}
-    ~ProgressLine() { Clear(); }
-    void Show(const std::string& text) {
-        if (!enabled_) return;
-        std::fprintf(stderr, "\r\033[K%s", text.c_str());
-        std::fflush(stderr);
-        shown_ = true;
-    }
-    void Clear() {
-        if (!shown_) return;
-        std::fprintf(stderr, "\r\033[K");
-        std::fflush(stderr);
-        shown_ = false;
-    }
-
-private:
-    bool enabled_;
-    bool shown_ = false;
 };
 
 int RunStats(const SynthArgs& args) {
@@ -116,7 +94,7 @@ int RunGenerate(const SynthArgs& args) {
         if (!context) throw std::runtime_error("no offscreen GL context: " + error);
         renderer = std::make_unique<render::Renderer>(*context);
     }
-    ProgressLine progress;
+    FrameProgress progress;
     int written = 0, skipped = 0;
     long long frames = 0;
     double frame_seconds = 0.0, coverage_sum = 0.0;
@@ -127,13 +105,13 @@ int RunGenerate(const SynthArgs& args) {
             ++skipped;
             continue;
         }
-        progress.Show(fmt::format("scene {}/{}: generating", i + 1, args.scenes));
+        progress.ShowText(fmt::format("scene {}/{}: generating", i + 1, args.scenes));
         const synth::SceneIdentity identity{name, args.seed, i, synth::SceneSeed(args.seed, i)};
         const synth::Scene scene = synth::GenerateScene(params.scene, identity.scene_seed);
         const synth::SceneWriteResult result = synth::WriteSceneFolder(
             scene, params, identity, folder, renderer.get(), [&](int done, int total) {
                 if (done % 10 == 0 || done == total) {
-                    progress.Show(
+                    progress.ShowText(
                         fmt::format("scene {}/{}: frame {}/{}", i + 1, args.scenes, done, total));
                 }
             });

@@ -1,6 +1,4 @@
 // End-to-end tests of the sgfusion executable: exit statuses, one-line errors, info, snapshot.
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -9,42 +7,19 @@
 #include <gtest/gtest.h>
 
 #include "engine/io/image_io.h"
+#include "tests/support/cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status = -1;
-    std::string out;  // stdout and stderr together
-};
+using sgf::testing::CountLines;
+using sgf::testing::RunSgfusion;
+using Result = sgf::testing::CliResult;
 
-Result RunSgfusion(const std::string& args) {
-    const std::string command = std::string(SGF_SGFUSION_EXE) + " " + args + " 2>&1";
-    Result r;
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-    const int raw = pclose(pipe);
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
-}
+const std::string& kSample = sgf::testing::kRealSample;
 
-const std::string kSample = std::string(SGF_SHARED_DIR) + "/data/7scenes-redkitchen-50";
-
-fs::path TempDir(const std::string& name) {
-    const fs::path dir = fs::path(::testing::TempDir()) / ("sgf-cli-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-int CountLines(const std::string& text) {
-    int n = 0;
-    for (char c : text) n += c == '\n' ? 1 : 0;
-    return n;
-}
+fs::path TempDir(const std::string& name) { return sgf::testing::FreshTempDir("cli", name); }
 
 TEST(CliTest, VersionAndHelp) {
     const Result version = RunSgfusion("--version");

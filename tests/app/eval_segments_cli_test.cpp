@@ -1,7 +1,5 @@
 // End-to-end segmentation quality: `sgfusion synth` generates a small scene with ground truth,
 // `sgfusion eval --segments --json` scores InSeg's segments on it (default parameters).
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -11,27 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/image_io.h"
+#include "tests/support/cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status = -1;
-    std::string out;  // stdout and stderr together
-};
-
-Result RunSgfusion(const std::string& args) {
-    const std::string command = std::string(SGF_SGFUSION_EXE) + " " + args + " 2>&1";
-    Result r;
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-    const int raw = pclose(pipe);
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
-}
+using sgf::testing::CountLines;
+using sgf::testing::RunSgfusion;
+using Result = sgf::testing::CliResult;
 
 // One generated scene (seed 5), 120 frames at 320x240 (working level 2: 80x60).
 // Measured when this test was written: purity 0.944, under-segmentation 0.143 (2 of 14

@@ -1,7 +1,5 @@
 // End-to-end tests of `sgfusion run --no-gnn` and `sgfusion bench`: output files, their formats
 // and the exit statuses.
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -13,37 +11,21 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
+#include "tests/support/cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status = -1;
-    std::string out;  // stdout and stderr together
-};
+using sgf::testing::CountLines;
+using sgf::testing::RunSgfusion;
+using Result = sgf::testing::CliResult;
 
-Result RunSgfusion(const std::string& args) {
-    const std::string command = std::string(SGF_SGFUSION_EXE) + " " + args + " 2>&1";
-    Result r;
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-    const int raw = pclose(pipe);
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
-}
+const std::string& kSample = sgf::testing::kRealSample;
 
-const std::string kSample = std::string(SGF_SHARED_DIR) + "/data/7scenes-redkitchen-50";
-
-fs::path TempDir(const std::string& name) {
-    const fs::path dir = fs::path(::testing::TempDir()) / ("sgf-run-cli-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path TempDir(const std::string& name) { return sgf::testing::FreshTempDir("run-cli", name); }
 
 std::string ReadFile(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);

@@ -1,8 +1,6 @@
 // End-to-end tests of `sgfusion synth`: a small generated scene loads through `info`, reruns
 // skip finished scenes and give identical files, stats and the contact sheet read the output,
 // and bad arguments and unwritable outputs give one-line errors with documented statuses.
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -12,40 +10,17 @@
 #include <gtest/gtest.h>
 
 #include "engine/io/image_io.h"
+#include "tests/support/cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status = -1;
-    std::string out;  // stdout and stderr together
-};
+using sgf::testing::CountLines;
+using sgf::testing::RunSgfusion;
+using Result = sgf::testing::CliResult;
 
-Result RunSgfusion(const std::string& args) {
-    const std::string command = std::string(SGF_SGFUSION_EXE) + " " + args + " 2>&1";
-    Result r;
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-    const int raw = pclose(pipe);
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
-}
-
-fs::path TempDir(const std::string& name) {
-    const fs::path dir = fs::path(::testing::TempDir()) / ("sgf-synth-cli-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-int CountLines(const std::string& text) {
-    int n = 0;
-    for (char c : text) n += c == '\n' ? 1 : 0;
-    return n;
-}
+fs::path TempDir(const std::string& name) { return sgf::testing::FreshTempDir("synth-cli", name); }
 
 std::map<std::string, std::vector<std::uint8_t>> AllFiles(const fs::path& root) {
     std::map<std::string, std::vector<std::uint8_t>> files;
