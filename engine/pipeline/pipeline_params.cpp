@@ -27,7 +27,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PropagationParams, overlap_ratio
                                                 merge_label_share_min, new_segment_px_min,
                                                 split_region_px_min, label_confidence_max)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ReconParams, pyramid, segmentation, fusion,
-                                                propagation)
+                                                propagation, threshold_reference_px)
 }  // namespace sgf::recon
 
 namespace sgf::graph {

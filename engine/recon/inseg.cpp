@@ -1,6 +1,8 @@
 #include "engine/recon/inseg.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include "engine/core/error.h"
@@ -16,6 +18,20 @@ double MsSince(Clock::time_point start) {
 }
 
 }  // namespace
+
+ReconParams ScaledForWorkingArea(const ReconParams& params, long long working_px) {
+    if (params.threshold_reference_px <= 0 || working_px <= 0) return params;
+    const double scale = static_cast<double>(working_px) / params.threshold_reference_px;
+    auto scaled = [scale](int px) {
+        return std::max(1, static_cast<int>(std::lround(px * scale)));
+    };
+    ReconParams out = params;
+    out.segmentation.min_region_px = scaled(params.segmentation.min_region_px);
+    out.propagation.overlap_px_min = scaled(params.propagation.overlap_px_min);
+    out.propagation.new_segment_px_min = scaled(params.propagation.new_segment_px_min);
+    out.propagation.split_region_px_min = scaled(params.propagation.split_region_px_min);
+    return out;
+}
 
 InSeg::InSeg(const ReconParams& params)
     : params_(params),
@@ -45,6 +61,13 @@ FrameResult InSeg::ProcessFrame(const RgbdFrame& frame) {
     auto t = Clock::now();
     preprocessor_.Process(frame, &geometry_);
     result.timings.preprocess_ms = MsSince(t);
+    if (frame_counter_ == 0) {
+        // The working size is known from the first frame on; the stages are still fresh.
+        const ReconParams scaled = ScaledForWorkingArea(
+            params_, static_cast<long long>(geometry_.width()) * geometry_.height());
+        segmenter_ = FrameSegmenter(scaled.segmentation);
+        propagator_ = LabelPropagator(scaled.propagation);
+    }
 
     t = Clock::now();
     result.regions = segmenter_.Segment(geometry_, &frame_labels_);

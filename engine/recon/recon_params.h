@@ -89,6 +89,15 @@ struct ReconParams {
     SegmentationParams segmentation;
     FusionParams fusion;
     PropagationParams propagation;
+    /// The pixel-count thresholds above (min_region_px, overlap_px_min, new_segment_px_min,
+    /// split_region_px_min) are tuned for a working image of this many pixels (160x120) and are
+    /// scaled by the actual working area, so other levels keep the same thresholds in surface
+    /// terms; 0 = use them as given.
+    int threshold_reference_px = 160 * 120;
 };
+
+/// `params` with its pixel-count thresholds scaled for a working image of `working_px` pixels
+/// (see ReconParams::threshold_reference_px); each threshold stays >= 1.
+ReconParams ScaledForWorkingArea(const ReconParams& params, long long working_px);
 
 }  // namespace sgf::recon

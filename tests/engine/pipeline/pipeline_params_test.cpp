@@ -47,6 +47,7 @@ PipelineParams Changed() {
     pr.overlap_px_min = 5;
     pr.merge_ratio_min = 0.35f;
     pr.merge_confidence = 4;
+    p.recon.threshold_reference_px = 4321;
     pr.merge_label_share_min = 0.65f;
     pr.new_segment_px_min = 77;
     pr.split_region_px_min = 333;
@@ -99,6 +100,7 @@ TEST(PipelineParamsTest, JsonRoundTripKeepsEveryMember) {
     EXPECT_EQ(b.propagation.overlap_px_min, a.propagation.overlap_px_min);
     EXPECT_EQ(b.propagation.merge_ratio_min, a.propagation.merge_ratio_min);
     EXPECT_EQ(b.propagation.merge_confidence, a.propagation.merge_confidence);
+    EXPECT_EQ(b.threshold_reference_px, a.threshold_reference_px);
     EXPECT_EQ(b.propagation.merge_label_share_min, a.propagation.merge_label_share_min);
     EXPECT_EQ(b.propagation.new_segment_px_min, a.propagation.new_segment_px_min);
     EXPECT_EQ(b.propagation.split_region_px_min, a.propagation.split_region_px_min);
