@@ -89,6 +89,24 @@ TEST_F(ScanNetFolderReaderTest, PngColourAndSyntheticLayout) {
     EXPECT_LT(test::MaxDiff(fr.T_camera_to_world.matrix(), test::FixturePose(1)), 1e-12);
 }
 
+TEST_F(ScanNetFolderReaderTest, SyntheticLayoutBadInput) {
+    test::TempDir dir;
+    test::FixtureSpec spec;
+    spec.frames = 4;
+    test::WriteScanNetFolder(dir.path(), spec, true);
+    const std::string root = dir.path();
+    fs::remove(root + "/depth/1.png");  // a missing frame in the middle: the sequence has 3
+    test::TruncateFile(root + "/depth/2.png", test::FileSize(root + "/depth/2.png") / 2);
+    test::WriteText(root + "/pose/3.txt", "1 0 0 0\n0 2 0 0\n0 0 1 0\n0 0 0 1\n");
+    auto src = OpenFrameSource(root);
+    EXPECT_EQ(src->Info().format, SequenceFormat::kSynthetic);
+    ASSERT_EQ(src->Size(), 3u);
+    EXPECT_TRUE(
+        ThrowsInputError([&] { src->Read(1); }, "depth/2.png", 2, "truncated or corrupt PNG"));
+    EXPECT_TRUE(ThrowsInputError([&] { src->Read(2); }, "pose/3.txt", 3,
+                                 "pose rotation is not orthonormal"));
+}
+
 TEST_F(ScanNetFolderReaderTest, MissingFilesInTheMiddle) {
     fs::remove(P("color/2.jpg"));
     fs::remove(P("pose/3.txt"));
