@@ -24,8 +24,7 @@ struct BenchArgs {
     std::string path;
     std::string json;
     io::SourceOptions source;
-    bool no_gnn = false;
-    int working_level = -1;  // -1: the default of ReconParams
+    PipelineOptions pipeline;
     bool pin = true;
 };
 
@@ -124,12 +123,8 @@ BenchReport Report(const BenchArgs& args, const pipeline::Pipeline& pipe,
 }
 
 int RunBench(const BenchArgs& args) {
-    if (!args.no_gnn) throw UsageError("the network is not available yet (use --no-gnn)");
-    pipeline::PipelineParams params;
-    if (args.working_level >= 0) params.recon.pyramid.working_level = args.working_level;
+    const pipeline::PipelineParams params = MakePipelineParams(args.pipeline);
     auto source = io::OpenFrameSource(args.path, args.source);
-    if (source->Size() == 0)
-        throw InputError(args.path, std::nullopt, "no frames in the selected range");
     const int cpu = args.pin ? PinToCurrentCpu() : -1;
 
     pipeline::Pipeline pipe(params);
@@ -154,11 +149,8 @@ void RegisterBenchCommand(CLI::App& app, CommandRun& run) {
     CLI::App* cmd = app.add_subcommand(
         "bench", "Per-stage timing, throughput and memory of the pipeline over a sequence");
     cmd->add_option("PATH", args->path, "sequence folder or .sens file")->required();
-    cmd->add_flag("--no-gnn", args->no_gnn, "time reconstruction and graph layer only");
+    AddPipelineOptions(*cmd, args->pipeline, "time reconstruction and graph layer only");
     cmd->add_option("--json", args->json, "also write the figures to this JSON file");
-    cmd->add_option("--working-level", args->working_level,
-                    "pyramid level of the segmentation (default 2: 640x480 -> 160x120)")
-        ->check(CLI::Range(0, 5));
     cmd->add_flag("!--no-pin", args->pin, "do not pin the process to one CPU");
     AddSourceOptions(*cmd, args->source);
     cmd->callback([args, &run] { run = [args] { return RunBench(*args); }; });

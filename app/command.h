@@ -6,10 +6,12 @@
 #include <string>
 
 #include "engine/io/frame_source.h"
+#include "engine/pipeline/pipeline_params.h"
 
 namespace CLI {
 class App;
-}
+class Option;
+}  // namespace CLI
 
 namespace sgf::app {
 
@@ -22,6 +24,19 @@ public:
 
 /// What a subcommand's callback returns: the process exit status.
 using CommandRun = std::function<int()>;
+
+/// Pipeline options shared by the commands that run it (run, bench).
+struct PipelineOptions {
+    bool no_gnn = false;     ///< reconstruction and graph only; required until the network lands
+    int working_level = -1;  ///< segmentation pyramid level, -1: the ReconParams default
+};
+
+/// Adds --no-gnn and --working-level; returns the --no-gnn option (for excludes()).
+CLI::Option* AddPipelineOptions(CLI::App& command, PipelineOptions& options,
+                                const std::string& no_gnn_help);
+
+/// The pipeline parameters the options ask for; throws UsageError without --no-gnn.
+pipeline::PipelineParams MakePipelineParams(const PipelineOptions& options);
 
 /// Adds the options every sequence-reading command shares (stride, range, depth limits).
 void AddSourceOptions(CLI::App& command, io::SourceOptions& options);

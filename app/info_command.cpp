@@ -47,9 +47,6 @@ std::string PoseText(const Pose& pose) {
 int RunInfo(const InfoArgs& args) {
     auto source = io::OpenFrameSource(args.path, args.source);
     const io::SequenceInfo& info = source->Info();
-    if (source->Size() == 0) {
-        throw InputError(args.path, std::nullopt, "no frames in the selected range");
-    }
     const RgbdFrame first = source->Read(0);
     const RgbdFrame last = source->Read(source->Size() - 1);
 

@@ -22,21 +22,16 @@ struct RunArgs {
     std::string out;
     std::string model;
     io::SourceOptions source;
-    bool no_gnn = false;
-    bool sync = false;       // the only mode so far: the threaded runner is a later issue
-    int working_level = -1;  // -1: the default of ReconParams
+    PipelineOptions pipeline;
+    bool sync = false;  // the only mode so far: the threaded runner is a later issue
 };
 
 std::vector<std::uint8_t> Bytes(const std::string& text) { return {text.begin(), text.end()}; }
 
 int RunRun(const RunArgs& args) {
-    if (!args.no_gnn) throw UsageError("the network is not available yet (use --no-gnn)");
-    pipeline::PipelineParams params;
-    if (args.working_level >= 0) params.recon.pyramid.working_level = args.working_level;
+    const pipeline::PipelineParams params = MakePipelineParams(args.pipeline);
 
     auto source = io::OpenFrameSource(args.path, args.source);
-    if (source->Size() == 0)
-        throw InputError(args.path, std::nullopt, "no frames in the selected range");
     pipeline::PrepareOutputDir(args.out);
 
     pipeline::Pipeline pipe(params);
@@ -77,15 +72,11 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
         "run", "Run the pipeline over a sequence: segments.ply, graph.json, timing.json");
     cmd->add_option("PATH", args->path, "sequence folder or .sens file")->required();
     cmd->add_option("--out", args->out, "output folder (created)")->required();
-    CLI::Option* no_gnn =
-        cmd->add_flag("--no-gnn", args->no_gnn,
-                      "reconstruction, segments and neighbour graph only (no predictions)");
+    CLI::Option* no_gnn = AddPipelineOptions(
+        *cmd, args->pipeline, "reconstruction, segments and neighbour graph only (no predictions)");
     cmd->add_option("--model", args->model, "network weights (not available yet)")
         ->excludes(no_gnn);
     cmd->add_flag("--sync", args->sync, "process synchronously on one thread (the default now)");
-    cmd->add_option("--working-level", args->working_level,
-                    "pyramid level of the segmentation (default 2: 640x480 -> 160x120)")
-        ->check(CLI::Range(0, 5));
     AddSourceOptions(*cmd, args->source);
     cmd->callback([args, &run] { run = [args] { return RunRun(*args); }; });
 }

@@ -117,8 +117,6 @@ int RunSnapshot(const SnapshotArgs& args) {
         throw std::invalid_argument("--view must be 'camera' or 'orbit', not '" + args.view + "'");
     }
     auto source = io::OpenFrameSource(args.path, args.source);
-    if (source->Size() == 0)
-        throw InputError(args.path, std::nullopt, "no frames in the selected range");
 
     OrientedPointCloud cloud;
     Pose first_pose = Pose::Identity();

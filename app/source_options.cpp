@@ -19,4 +19,21 @@ void AddSourceOptions(CLI::App& command, io::SourceOptions& o) {
                        "TUM association tolerance between rgb, depth and pose, seconds");
 }
 
+CLI::Option* AddPipelineOptions(CLI::App& command, PipelineOptions& options,
+                                const std::string& no_gnn_help) {
+    CLI::Option* no_gnn = command.add_flag("--no-gnn", options.no_gnn, no_gnn_help);
+    command
+        .add_option("--working-level", options.working_level,
+                    "pyramid level of the segmentation (default 2: 640x480 -> 160x120)")
+        ->check(CLI::Range(0, 5));
+    return no_gnn;
+}
+
+pipeline::PipelineParams MakePipelineParams(const PipelineOptions& options) {
+    if (!options.no_gnn) throw UsageError("the network is not available yet (use --no-gnn)");
+    pipeline::PipelineParams params;
+    if (options.working_level >= 0) params.recon.pyramid.working_level = options.working_level;
+    return params;
+}
+
 }  // namespace sgf::app

@@ -5,9 +5,11 @@
 #include <filesystem>
 
 #include "engine/core/error.h"
+#include "engine/io/frame_files.h"
 #include "engine/io/frame_source.h"
 #include "engine/io/image_io.h"
 #include "engine/io/ply.h"
+#include "engine/io/text_parse.h"
 
 namespace sgf::eval {
 namespace {
@@ -70,18 +72,24 @@ void SampleTriangles(const io::PlyFile& ply, const std::string& file, float spac
     }
 }
 
+// Only poses and instance images are needed, so frames are not decoded: pose/N.txt and
+// gt/instance/N.png of every n-th frame, with the intrinsics the reader reports.
 void MarkVisible(const std::string& scene_dir, const GtSurfaceParams& params, GtSurface* gt) {
     gt->visible.assign(gt->size(), 0);
-    auto source = io::OpenFrameSource(scene_dir);
-    const fs::path instance_dir = fs::path(scene_dir) / "gt" / "instance";
-    const CameraIntrinsics& k = source->Info().depth_intrinsics;
-    for (std::size_t i = 0; i < source->Size();
+    const CameraIntrinsics k = io::OpenFrameSource(scene_dir)->Info().depth_intrinsics;
+    const fs::path root(scene_dir);
+    const std::vector<io::NumberedFile> instance_files =
+        io::ListNumberedFiles((root / "gt" / "instance").string(), "", ".png");
+    for (std::size_t i = 0; i < instance_files.size();
          i += static_cast<std::size_t>(params.visibility_frame_step)) {
-        const RgbdFrame frame = source->Read(i);
-        const fs::path ids_path = instance_dir / (std::to_string(frame.index.value()) + ".png");
-        const io::Depth16Image ids = io::ReadDepthImage16(ids_path.string(), frame.index.value());
-        const Pose world_to_camera = frame.T_camera_to_world.inverse();
-        const Eigen::Vector3f eye = frame.T_camera_to_world.translation().cast<float>();
+        const long long number = instance_files[i].number;
+        const io::Depth16Image ids = io::ReadDepthImage16(instance_files[i].path, number);
+        const std::string pose_path = (root / "pose" / (std::to_string(number) + ".txt")).string();
+        const Eigen::Matrix4d T = io::ReadMatrix4(pose_path, number);
+        if (auto why = CheckRigid(T)) throw InputError(pose_path, number, *why);
+        const Pose camera_to_world = ToPose(T);
+        const Pose world_to_camera = camera_to_world.inverse();
+        const Eigen::Vector3f eye = camera_to_world.translation().cast<float>();
         const Eigen::Matrix3f R = world_to_camera.linear().cast<float>();
         const Eigen::Vector3f t = world_to_camera.translation().cast<float>();
         for (std::size_t s = 0; s < gt->size(); ++s) {
