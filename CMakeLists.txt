@@ -38,6 +38,17 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_program(SGF_GLAD glad REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# LibTorch 1.13 from Debian's libtorch-dev. Its CMake package drags in CUDA and Python probes,
+# so the three libraries are found directly; the headers are SYSTEM (no warnings from them).
+find_path(SGF_TORCH_INCLUDE torch/torch.h PATH_SUFFIXES torch/csrc/api/include REQUIRED)
+find_path(SGF_ATEN_INCLUDE ATen/ATen.h REQUIRED)
+find_library(SGF_TORCH_LIB torch REQUIRED)
+find_library(SGF_TORCH_CPU_LIB torch_cpu REQUIRED)
+find_library(SGF_C10_LIB c10 REQUIRED)
+add_library(sgf_torch INTERFACE)
+target_include_directories(sgf_torch SYSTEM INTERFACE ${SGF_TORCH_INCLUDE} ${SGF_ATEN_INCLUDE})
+target_link_libraries(sgf_torch INTERFACE ${SGF_TORCH_LIB} ${SGF_TORCH_CPU_LIB} ${SGF_C10_LIB})
 if(SGF_BUILD_TESTS)
     find_package(GTest REQUIRED)
 endif()

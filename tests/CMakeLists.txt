@@ -8,6 +8,7 @@ file(GLOB_RECURSE SGF_CPU_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/synth/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/recon/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/graph/*_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/engine/gnn/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/pipeline/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/eval/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
@@ -29,7 +30,7 @@ sgf_warnings(sgf_test_support)
 if(SGF_CPU_TEST_SOURCES)
     add_executable(sgf_tests ${SGF_CPU_TEST_SOURCES})
     target_link_libraries(sgf_tests PRIVATE sgf_test_support sgf_core sgf_io sgf_synth sgf_recon sgf_eval
-        sgf_graph sgf_pipeline nlohmann_json::nlohmann_json GTest::gtest_main)
+        sgf_graph sgf_gnn sgf_pipeline nlohmann_json::nlohmann_json GTest::gtest_main)
     sgf_warnings(sgf_tests)
     add_dependencies(sgf_tests sgfusion)
     gtest_discover_tests(sgf_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)

@@ -4,6 +4,7 @@ sgf_add_module(io
         frame_files.cpp
         image_io.cpp
         label_set.cpp
+        plot.cpp
         ply.cpp
         text_parse.cpp
         rscan_reader.cpp
@@ -12,4 +13,4 @@ sgf_add_module(io
         seven_scenes_reader.cpp
         tum_reader.cpp
     PUBLIC_DEPS sgf_core
-    PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json ZLIB::ZLIB)
+    PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json ZLIB::ZLIB fmt::fmt)

@@ -1,0 +1,241 @@
+#include "engine/eval/graph_metrics.h"
+
+#include <algorithm>
+#include <map>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/graph/instances.h"
+
+namespace sgf::eval {
+namespace {
+
+using graph::GraphSample;
+
+/// Rank (0 = best) of entry `k` in `row` of length n (ties count in its favour).
+int RankOf(const float* row, int n, int k) {
+    int rank = 0;
+    for (int j = 0; j < n; ++j) rank += row[j] > row[k];
+    return rank;
+}
+
+bool IsStuff(int c) { return c == io::kWallClass || c == io::kFloorClass; }
+
+void Panoptic(const std::vector<int>& gt_class, const std::vector<std::int64_t>& gt_inst,
+              const std::vector<int>& pr_class, const std::vector<std::int64_t>& pr_inst,
+              const GraphMetricParams& params, GraphMetricCounts* c) {
+    // Surfels with ground truth only; stuff classes are one segment per class.
+    using Key = std::pair<int, std::int64_t>;
+    std::map<Key, std::int64_t> gt_area, pr_area;
+    std::map<std::pair<Key, Key>, std::int64_t> inter;
+    for (std::size_t i = 0; i < gt_class.size(); ++i) {
+        if (gt_class[i] < 0) continue;
+        const Key g{gt_class[i], IsStuff(gt_class[i]) ? 0 : gt_inst[i]};
+        ++gt_area[g];
+        if (pr_class[i] < 0) continue;
+        const Key p{pr_class[i], IsStuff(pr_class[i]) ? 0 : pr_inst[i]};
+        ++pr_area[p];
+        if (g.first == p.first) ++inter[{g, p}];
+    }
+    std::map<Key, bool> gt_matched, pr_matched;
+    for (const auto& [pair, n] : inter) {
+        const auto& [g, p] = pair;
+        const double iou =
+            static_cast<double>(n) / static_cast<double>(gt_area[g] + pr_area[p] - n);
+        if (iou <= params.pq_match_iou) continue;  // > 0.5 makes the matching unique
+        gt_matched[g] = pr_matched[p] = true;
+        const auto k = static_cast<std::size_t>(g.first);
+        c->pq_iou[k] += iou;
+        ++c->pq_tp[k];
+    }
+    for (const auto& [g, n] : gt_area) {
+        if (!gt_matched[g]) ++c->pq_fn[static_cast<std::size_t>(g.first)];
+    }
+    for (const auto& [p, n] : pr_area) {
+        if (!pr_matched[p]) ++c->pq_fp[static_cast<std::size_t>(p.first)];
+    }
+}
+
+}  // namespace
+
+void GraphMetricCounts::Add(const GraphMetricCounts& o) {
+    nodes += o.nodes, node_r1 += o.node_r1, node_r3 += o.node_r3;
+    predicate_pairs += o.predicate_pairs, predicate_r1 += o.predicate_r1;
+    predicate_r2 += o.predicate_r2;
+    triplets += o.triplets, triplet_r1 += o.triplet_r1, triplet_r3 += o.triplet_r3;
+    for (int a = 0; a < io::kNumClasses; ++a) {
+        const auto k = static_cast<std::size_t>(a);
+        for (int b = 0; b < io::kNumClasses; ++b)
+            confusion[k][static_cast<std::size_t>(b)] +=
+                o.confusion[k][static_cast<std::size_t>(b)];
+        surfel_tp[k] += o.surfel_tp[k], surfel_fp[k] += o.surfel_fp[k];
+        surfel_fn[k] += o.surfel_fn[k];
+        pq_iou[k] += o.pq_iou[k], pq_tp[k] += o.pq_tp[k], pq_fp[k] += o.pq_fp[k];
+        pq_fn[k] += o.pq_fn[k];
+    }
+    scenes += o.scenes;
+}
+
+GraphMetricCounts ScoreGraph(const GraphSample& s, const gnn::Prediction& p,
+                             const GraphMetricParams& params) {
+    SGF_ASSERT(s.labelled() && p.nodes == s.nodes() && p.edges == s.edges());
+    constexpr int K = io::kNumClasses, P = io::kNumPredicates;
+    GraphMetricCounts c;
+    c.scenes = 1;
+    std::vector<int> top(s.nodes());
+    for (std::size_t i = 0; i < s.nodes(); ++i) {
+        top[i] = p.ArgmaxClass(i);
+        const int gt = s.node_class[i];
+        if (gt == graph::kUnknownClass) continue;
+        const int rank = RankOf(p.ClassRow(i), K, gt);
+        ++c.nodes;
+        c.node_r1 += rank < 1;
+        c.node_r3 += rank < 3;
+        c.confusion[static_cast<std::size_t>(gt)][static_cast<std::size_t>(top[i])] += 1;
+    }
+    // Predicates and triplets over ground-truth (edge, predicate) pairs.
+    std::vector<float> triplet(static_cast<std::size_t>(K * K * P));
+    for (std::size_t e = 0; e < s.edges(); ++e) {
+        const std::uint8_t* row = &s.edge_predicates[e * P];
+        if (row[0] == graph::kEdgeIgnored) continue;
+        const float* pr = p.PredicateRow(e);
+        const auto from = static_cast<std::size_t>(s.edge_from[e]);
+        const auto to = static_cast<std::size_t>(s.edge_to[e]);
+        bool any = false;
+        for (int k = 0; k < P; ++k) any = any || row[k];
+        if (!any) continue;
+        const float* cf = p.ClassRow(from);
+        const float* ct = p.ClassRow(to);
+        for (int a = 0; a < K; ++a) {
+            for (int b = 0; b < K; ++b) {
+                for (int k = 0; k < P; ++k) {
+                    triplet[static_cast<std::size_t>((a * K + b) * P + k)] = cf[a] * ct[b] * pr[k];
+                }
+            }
+        }
+        for (int k = 0; k < P; ++k) {
+            if (!row[k]) continue;
+            const int rank = RankOf(pr, P, k);
+            ++c.predicate_pairs;
+            c.predicate_r1 += rank < 1;
+            c.predicate_r2 += rank < 2;
+            const int gt = (s.node_class[from] * K + s.node_class[to]) * P + k;
+            const int trank = RankOf(triplet.data(), K * K * P, gt);
+            ++c.triplets;
+            c.triplet_r1 += trank < 1;
+            c.triplet_r3 += trank < 3;
+        }
+    }
+    // Surfel-level semantic and panoptic labels.
+    std::vector<graph::SamePartEdge> same_part;
+    for (std::size_t e = 0; e < s.edges(); ++e) {
+        same_part.push_back({s.edge_from[e], s.edge_to[e], p.PredicateRow(e)[io::kSamePart]});
+    }
+    const std::vector<SegmentId> instance =
+        graph::InstancesFromSamePart(s.node_ids, top, same_part, params.same_part_threshold);
+    std::unordered_map<std::int64_t, std::size_t> node_of;
+    for (std::size_t i = 0; i < s.nodes(); ++i) node_of[s.node_ids[i].value()] = i;
+    const std::size_t n = s.surfel_segment.size();
+    std::vector<int> gt_class(n, -1), pr_class(n, -1);
+    std::vector<std::int64_t> gt_inst(n, 0), pr_inst(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t gi = s.surfel_instance[i];
+        if (gi != 0 && gi < s.instance_class.size()) {
+            gt_class[i] = s.instance_class[gi];
+            gt_inst[i] = gi;
+        }
+        const auto it = node_of.find(s.surfel_segment[i]);
+        if (it != node_of.end()) {
+            pr_class[i] = top[it->second];
+            pr_inst[i] = instance[it->second].value();
+        }
+        if (gt_class[i] < 0) continue;
+        const auto g = static_cast<std::size_t>(gt_class[i]);
+        if (pr_class[i] == gt_class[i]) {
+            ++c.surfel_tp[g];
+        } else {
+            ++c.surfel_fn[g];
+            if (pr_class[i] >= 0) ++c.surfel_fp[static_cast<std::size_t>(pr_class[i])];
+        }
+    }
+    Panoptic(gt_class, gt_inst, pr_class, pr_inst, params, &c);
+    return c;
+}
+
+GraphMetrics Finish(const GraphMetricCounts& c) {
+    GraphMetrics m;
+    const auto ratio = [](std::int64_t a, std::int64_t b) {
+        return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
+    };
+    m.object_r1 = ratio(c.node_r1, c.nodes);
+    m.object_r3 = ratio(c.node_r3, c.nodes);
+    m.predicate_r1 = ratio(c.predicate_r1, c.predicate_pairs);
+    m.predicate_r2 = ratio(c.predicate_r2, c.predicate_pairs);
+    m.relationship_r1 = ratio(c.triplet_r1, c.triplets);
+    m.relationship_r3 = ratio(c.triplet_r3, c.triplets);
+    m.scenes = c.scenes;
+    m.nodes = c.nodes;
+    m.predicate_pairs = c.predicate_pairs;
+    m.triplets = c.triplets;
+    double seg_sum = 0, surf_sum = 0, pq_sum = 0, sq_sum = 0, rq_sum = 0;
+    int seg_n = 0, surf_n = 0, pq_n = 0;
+    for (int k = 0; k < io::kNumClasses; ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        double tp = c.confusion[u][u], fp = 0, fn = 0;
+        for (int j = 0; j < io::kNumClasses; ++j) {
+            if (j == k) continue;
+            fn += c.confusion[u][static_cast<std::size_t>(j)];
+            fp += c.confusion[static_cast<std::size_t>(j)][u];
+        }
+        m.class_iou[u] = tp + fp + fn > 0 ? tp / (tp + fp + fn) : -1.0;
+        if (m.class_iou[u] >= 0) seg_sum += m.class_iou[u], ++seg_n;
+        const std::int64_t st = c.surfel_tp[u] + c.surfel_fp[u] + c.surfel_fn[u];
+        m.surfel_iou[u] = st > 0 ? ratio(c.surfel_tp[u], st) : -1.0;
+        if (st > 0) surf_sum += m.surfel_iou[u], ++surf_n;
+        const double denom = c.pq_tp[u] + 0.5 * c.pq_fp[u] + 0.5 * c.pq_fn[u];
+        if (denom > 0) {
+            pq_sum += c.pq_iou[u] / denom;
+            sq_sum += c.pq_tp[u] > 0 ? c.pq_iou[u] / c.pq_tp[u] : 0.0;
+            rq_sum += c.pq_tp[u] / denom;
+            ++pq_n;
+        }
+    }
+    m.segment_miou = seg_n ? seg_sum / seg_n : 0.0;
+    m.miou = surf_n ? surf_sum / surf_n : 0.0;
+    m.pq = pq_n ? 100.0 * pq_sum / pq_n : 0.0;
+    m.sq = pq_n ? 100.0 * sq_sum / pq_n : 0.0;
+    m.rq = pq_n ? 100.0 * rq_sum / pq_n : 0.0;
+    return m;
+}
+
+std::string GraphMetricsJson(const GraphMetrics& m) {
+    nlohmann::json seg = nlohmann::json::object(), surf = nlohmann::json::object();
+    for (int k = 0; k < io::kNumClasses; ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        const std::string name(io::kClassNames[u]);
+        if (m.class_iou[u] >= 0) seg[name] = m.class_iou[u];
+        if (m.surfel_iou[u] >= 0) surf[name] = m.surfel_iou[u];
+    }
+    const nlohmann::json j = {{"object_r1", m.object_r1},
+                              {"object_r3", m.object_r3},
+                              {"predicate_r1", m.predicate_r1},
+                              {"predicate_r2", m.predicate_r2},
+                              {"relationship_r1", m.relationship_r1},
+                              {"relationship_r3", m.relationship_r3},
+                              {"segment_miou", m.segment_miou},
+                              {"miou", m.miou},
+                              {"pq", m.pq},
+                              {"sq", m.sq},
+                              {"rq", m.rq},
+                              {"segment_iou", seg},
+                              {"surfel_iou", surf},
+                              {"scenes", m.scenes},
+                              {"nodes", m.nodes},
+                              {"predicate_pairs", m.predicate_pairs},
+                              {"triplets", m.triplets}};
+    return j.dump();
+}
+
+}  // namespace sgf::eval

@@ -1,0 +1,64 @@
+#pragma once
+/// Scene graph metrics at segment level (3DSSG protocol), semantic mIoU on surfels and panoptic
+/// quality (wall and floor as stuff, instances from predicted `same part`), accumulated over
+/// scenes.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/gnn/model.h"
+#include "engine/graph/graph_sample.h"
+#include "engine/io/label_set.h"
+
+namespace sgf::eval {
+
+/// Thresholds of the scene graph metrics.
+struct GraphMetricParams {
+    float same_part_threshold = 0.5f;  ///< instances: same part edges at least this probable
+    float pq_match_iou = 0.5f;         ///< panoptic match threshold (unique matching)
+};
+
+/// Counters over one or more scenes; Finish() turns them into the reported figures.
+struct GraphMetricCounts {
+    std::int64_t nodes = 0, node_r1 = 0, node_r3 = 0;
+    std::int64_t predicate_pairs = 0, predicate_r1 = 0, predicate_r2 = 0;
+    std::int64_t triplets = 0, triplet_r1 = 0, triplet_r3 = 0;
+    /// Segment-level class counts: [truth][prediction] over labelled nodes.
+    std::vector<std::vector<double>> confusion =
+        std::vector<std::vector<double>>(io::kNumClasses, std::vector<double>(io::kNumClasses, 0));
+    /// Surfel-level semantic counts per class.
+    std::array<std::int64_t, io::kNumClasses> surfel_tp{}, surfel_fp{}, surfel_fn{};
+    /// Panoptic sums per class.
+    std::array<double, io::kNumClasses> pq_iou{};
+    std::array<std::int64_t, io::kNumClasses> pq_tp{}, pq_fp{}, pq_fn{};
+    int scenes = 0;
+
+    void Add(const GraphMetricCounts& o);
+};
+
+/// The figures of the issue (recalls in [0,1], PQ/SQ/RQ in percent as in the literature).
+struct GraphMetrics {
+    double object_r1 = 0, object_r3 = 0;
+    double predicate_r1 = 0, predicate_r2 = 0;
+    double relationship_r1 = 0, relationship_r3 = 0;
+    double segment_miou = 0;  ///< mean over classes of segment-level IoU
+    double miou = 0;          ///< semantic mIoU on surfels
+    double pq = 0, sq = 0, rq = 0;
+    std::array<double, io::kNumClasses> class_iou{};   ///< segment level, -1 when absent
+    std::array<double, io::kNumClasses> surfel_iou{};  ///< surfel level, -1 when absent
+    int scenes = 0;
+    std::int64_t nodes = 0, predicate_pairs = 0, triplets = 0;
+};
+
+/// Scores one labelled graph (with surfel-level ground truth) and its prediction.
+GraphMetricCounts ScoreGraph(const graph::GraphSample& sample, const gnn::Prediction& prediction,
+                             const GraphMetricParams& params = {});
+
+GraphMetrics Finish(const GraphMetricCounts& counts);
+
+/// JSON object with the keys of the issue (object_r1 ... rq, plus per-class IoUs).
+std::string GraphMetricsJson(const GraphMetrics& m);
+
+}  // namespace sgf::eval

@@ -1,0 +1,136 @@
+// Scene graph metrics on hand-made graphs whose right answers are known.
+#include "engine/eval/graph_metrics.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/eval/graph_labels.h"
+#include "tests/engine/gnn/toy_graphs.h"
+
+namespace sgf::eval {
+namespace {
+
+// Three nodes: two segments of one chair (instance 1) and the floor (instance 2); edges in both
+// directions; chair segments stand on the floor.
+graph::GraphSample Scene() {
+    graph::GraphSample g = sgf::testing::ToyGraph(3, 4, 1);
+    g.node_class = {4, 4, io::kFloorClass};
+    g.node_instance = {1, 1, 2};
+    g.edge_predicates.assign(g.edges() * io::kNumPredicates, 0);
+    for (std::size_t e = 0; e < g.edges(); ++e) {
+        const int a = g.edge_from[e], b = g.edge_to[e];
+        std::uint8_t* row = &g.edge_predicates[e * io::kNumPredicates];
+        if (a < 2 && b < 2) row[io::kSamePart] = 1;
+        if (a < 2 && b == 2) row[io::kStandingOn] = 1;
+    }
+    // Surfels: 10 per node, all on their instance.
+    for (int n = 0; n < 3; ++n) {
+        for (int k = 0; k < 10; ++k) {
+            g.surfel_segment.push_back(
+                static_cast<std::int32_t>(g.node_ids[static_cast<std::size_t>(n)].value()));
+            g.surfel_instance.push_back(g.node_instance[static_cast<std::size_t>(n)]);
+        }
+    }
+    g.instance_class = {0, 4, io::kFloorClass};
+    return g;
+}
+
+// A prediction that puts `confidence` on the truth.
+gnn::Prediction Perfect(const graph::GraphSample& g, float confidence) {
+    gnn::Prediction p;
+    p.nodes = g.nodes();
+    p.edges = g.edges();
+    p.class_probs.assign(p.nodes * io::kNumClasses, (1.0f - confidence) / (io::kNumClasses - 1));
+    for (std::size_t i = 0; i < p.nodes; ++i) {
+        p.class_probs[i * io::kNumClasses + static_cast<std::size_t>(g.node_class[i])] = confidence;
+    }
+    p.predicate_probs.assign(p.edges * io::kNumPredicates, 0.05f);
+    for (std::size_t k = 0; k < p.predicate_probs.size(); ++k) {
+        if (g.edge_predicates[k]) p.predicate_probs[k] = 0.9f;
+    }
+    return p;
+}
+
+TEST(GraphMetricsTest, PerfectPredictionScoresFull) {
+    const graph::GraphSample g = Scene();
+    const GraphMetrics m = Finish(ScoreGraph(g, Perfect(g, 0.9f)));
+    EXPECT_DOUBLE_EQ(m.object_r1, 1.0);
+    EXPECT_DOUBLE_EQ(m.predicate_r1, 1.0);
+    EXPECT_DOUBLE_EQ(m.relationship_r1, 1.0);
+    EXPECT_DOUBLE_EQ(m.miou, 1.0);
+    EXPECT_DOUBLE_EQ(m.segment_miou, 1.0);
+    EXPECT_DOUBLE_EQ(m.pq, 100.0);  // chair instance found through same part, floor as stuff
+    EXPECT_EQ(m.nodes, 3);
+    EXPECT_EQ(m.predicate_pairs, 4);  // 2 same part + 2 standing on
+}
+
+TEST(GraphMetricsTest, MissingSamePartSplitsTheInstance) {
+    const graph::GraphSample g = Scene();
+    gnn::Prediction p = Perfect(g, 0.9f);
+    for (std::size_t e = 0; e < g.edges(); ++e)
+        p.predicate_probs[e * io::kNumPredicates + io::kSamePart] = 0.01f;
+    const GraphMetrics m = Finish(ScoreGraph(g, p));
+    EXPECT_DOUBLE_EQ(m.miou, 1.0);  // semantics unchanged
+    // Chair: each half has IoU 0.5, not a match (> 0.5 needed): 0 TP, 2 FP, 1 FN; floor: 1 TP.
+    EXPECT_NEAR(m.pq, 50.0, 1e-9);
+    EXPECT_LT(m.predicate_r1, 1.0);
+}
+
+TEST(GraphMetricsTest, WrongClassesLowerRecallAndIoU) {
+    const graph::GraphSample g = Scene();
+    gnn::Prediction p = Perfect(g, 0.9f);
+    // Node 0 predicted as table (second best: chair).
+    float* row = &p.class_probs[0];
+    row[4] = 0.3f;
+    row[6] = 0.6f;
+    const GraphMetrics m = Finish(ScoreGraph(g, p));
+    EXPECT_NEAR(m.object_r1, 2.0 / 3.0, 1e-9);
+    EXPECT_DOUBLE_EQ(m.object_r3, 1.0);
+    EXPECT_LT(m.miou, 1.0);
+    EXPECT_LT(m.relationship_r1, 1.0);
+}
+
+TEST(GraphMetricsTest, CountsAccumulateOverScenes) {
+    const graph::GraphSample g = Scene();
+    GraphMetricCounts all;
+    all.Add(ScoreGraph(g, Perfect(g, 0.9f)));
+    all.Add(ScoreGraph(g, Perfect(g, 0.9f)));
+    EXPECT_EQ(Finish(all).scenes, 2);
+    EXPECT_EQ(Finish(all).nodes, 6);
+}
+
+TEST(GraphLabelsTest, PaperMatchingRule) {
+    // Segment 1: 6 of 10 on instance 3, 1 on 4 -> matched to 3.
+    // Segment 2: 6 on 3, 3 on 4 -> another instance above 10%: unmatched.
+    // Segment 3: 4 of 10 on 5 -> below 50%: unmatched.
+    std::vector<std::int64_t> seg;
+    std::vector<std::uint32_t> inst;
+    const auto add = [&](std::int64_t s, std::uint32_t i, int n) {
+        for (int k = 0; k < n; ++k) seg.push_back(s), inst.push_back(i);
+    };
+    add(1, 3, 6), add(1, 4, 1), add(1, 0, 3);
+    add(2, 3, 6), add(2, 4, 3), add(2, 0, 1);
+    add(3, 5, 4), add(3, 0, 6);
+    const auto m = MatchSegments(seg, inst);
+    EXPECT_EQ(m.at(SegmentId(1)), 3u);
+    EXPECT_EQ(m.at(SegmentId(2)), 0u);
+    EXPECT_EQ(m.at(SegmentId(3)), 0u);
+}
+
+TEST(GraphLabelsTest, EdgesInheritInstanceRelationships) {
+    graph::GraphSample g = sgf::testing::ToyGraph(3, 4, 1);
+    const std::map<SegmentId, std::uint32_t> matches = {
+        {g.node_ids[0], 7}, {g.node_ids[1], 7}, {g.node_ids[2], 9}};
+    std::vector<int> instance_class(10, 0);
+    instance_class[7] = 6, instance_class[9] = io::kFloorClass;
+    LabelGraphSample(matches, instance_class, {{7, 9, io::kStandingOn}}, &g);
+    EXPECT_EQ(g.node_class, (std::vector<int>{6, 6, io::kFloorClass}));
+    for (std::size_t e = 0; e < g.edges(); ++e) {
+        const std::uint8_t* row = &g.edge_predicates[e * io::kNumPredicates];
+        const int a = g.edge_from[e], b = g.edge_to[e];
+        EXPECT_EQ(row[io::kSamePart], a < 2 && b < 2 ? 1 : 0);
+        EXPECT_EQ(row[io::kStandingOn], a < 2 && b == 2 ? 1 : 0);  // direction kept
+    }
+}
+
+}  // namespace
+}  // namespace sgf::eval
