@@ -6,8 +6,10 @@ add_executable(sgfusion
     info_command.cpp
     snapshot_command.cpp
     source_options.cpp
-    synth_command.cpp)
+    synth_command.cpp
+    train_command.cpp)
 target_include_directories(sgfusion PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgfusion PRIVATE sgf_core sgf_eval sgf_io sgf_pipeline sgf_render sgf_synth sgf_ui
+target_link_libraries(sgfusion PRIVATE sgf_core sgf_eval sgf_gnn sgf_graph sgf_io sgf_pipeline sgf_render sgf_synth sgf_ui
     CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 sgf_warnings(sgfusion)
+target_compile_definitions(sgfusion PRIVATE SGF_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

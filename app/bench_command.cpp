@@ -123,6 +123,9 @@ BenchReport Report(const BenchArgs& args, const pipeline::Pipeline& pipe,
 }
 
 int RunBench(const BenchArgs& args) {
+    if (!args.pipeline.no_gnn) {
+        throw UsageError("bench times reconstruction and graph only so far (use --no-gnn)");
+    }
     const pipeline::PipelineParams params = MakePipelineParams(args.pipeline);
     auto source = io::OpenFrameSource(args.path, args.source);
     const int cpu = args.pin ? PinToCurrentCpu() : -1;

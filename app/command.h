@@ -27,7 +27,7 @@ using CommandRun = std::function<int()>;
 
 /// Pipeline options shared by the commands that run it (run, bench).
 struct PipelineOptions {
-    bool no_gnn = false;     ///< reconstruction and graph only; required until the network lands
+    bool no_gnn = false;     ///< reconstruction and graph only
     int working_level = -1;  ///< segmentation pyramid level, -1: the ReconParams default
 };
 
@@ -35,7 +35,7 @@ struct PipelineOptions {
 CLI::Option* AddPipelineOptions(CLI::App& command, PipelineOptions& options,
                                 const std::string& no_gnn_help);
 
-/// The pipeline parameters the options ask for; throws UsageError without --no-gnn.
+/// The pipeline parameters the options ask for.
 pipeline::PipelineParams MakePipelineParams(const PipelineOptions& options);
 
 /// Adds the options every sequence-reading command shares (stride, range, depth limits).
@@ -47,5 +47,15 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run);
 void RegisterBenchCommand(CLI::App& app, CommandRun& run);
 void RegisterSynthCommand(CLI::App& app, CommandRun& run);
 void RegisterEvalCommand(CLI::App& app, CommandRun& run);
+void RegisterTrainCommand(CLI::App& app, CommandRun& run);
+
+/// Records the process's command line (main does, before parsing) for metadata files.
+void SetInvocation(int argc, char** argv);
+/// The recorded command line, arguments separated by spaces.
+const std::string& Invocation();
+
+/// The shipped model: `SGF_MODEL` when set, else assets/models/sgfusion (beside the source
+/// tree the binary was built from, or `share/sgfusion/models` next to an installed binary).
+std::string DefaultModelPath();
 
 }  // namespace sgf::app

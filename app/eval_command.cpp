@@ -1,5 +1,6 @@
-// `sgfusion eval --segments --data DIR [--json FILE]`: segmentation quality of the pipeline's
-// surfel segments against the ground truth of generated scenes (engine/eval).
+// `sgfusion eval --data DIR [--model M] [--json FILE]`: scene-graph, semantic and panoptic
+// metrics of the network on generated scenes ("full" mode: one prediction on each final map);
+// `--segments`: segmentation quality of the pipeline's surfel segments (engine/eval).
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -9,11 +10,15 @@
 
 #include "app/command.h"
 #include "app/frame_progress.h"
+#include "engine/eval/graph_metrics.h"
 #include "engine/eval/gt_scene.h"
 #include "engine/eval/segment_quality.h"
+#include "engine/gnn/model.h"
 #include "engine/io/image_io.h"
+#include "engine/io/plot.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/sequence_run.h"
+#include "engine/pipeline/training_data.h"
 #include "engine/synth/stats.h"
 
 namespace sgf::app {
@@ -23,6 +28,9 @@ struct EvalArgs {
     std::string data;
     std::string json_path;
     bool segments = false;
+    std::string model;
+    std::string cache;
+    std::string confusion;
     io::SourceOptions source;
     eval::GtSurfaceParams gt;
     eval::SegmentQualityParams quality;
@@ -68,12 +76,81 @@ eval::SegmentQuality EvaluateScene(const std::string& folder, const EvalArgs& ar
                                   args.quality);
 }
 
-int RunEval(const EvalArgs& args) {
-    if (!args.segments) {
-        throw UsageError(
-            "only --segments is available yet (scene-graph metrics "
-            "come with the network)");
+std::string Pct(double v) { return fmt::format("{:5.1f}", 100.0 * v); }
+
+void PrintGraphMetrics(const std::string& mode, const eval::GraphMetrics& m) {
+    std::cout << fmt::format(
+        "mode {}: {} scenes, {} segments, {} predicate pairs\n"
+        "  object R@1 {}  R@3 {}   predicate R@1 {}  R@2 {}   relationship R@1 {}  R@3 {}\n"
+        "  segment mIoU {}  surfel mIoU {}   PQ {:.1f}  SQ {:.1f}  RQ {:.1f}\n",
+        mode, m.scenes, m.nodes, m.predicate_pairs, Pct(m.object_r1), Pct(m.object_r3),
+        Pct(m.predicate_r1), Pct(m.predicate_r2), Pct(m.relationship_r1), Pct(m.relationship_r3),
+        Pct(m.segment_miou), Pct(m.miou), m.pq, m.sq, m.rq);
+    std::cout << "  per class IoU (segments / surfels):\n";
+    for (int k = 0; k < io::kNumClasses; ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        if (m.class_iou[u] < 0 && m.surfel_iou[u] < 0) continue;
+        std::cout << fmt::format("    {:<16} {:>6} {:>6}\n", io::kClassNames[u],
+                                 m.class_iou[u] < 0 ? "-" : Pct(m.class_iou[u]),
+                                 m.surfel_iou[u] < 0 ? "-" : Pct(m.surfel_iou[u]));
     }
+}
+
+int RunGraphEval(const EvalArgs& args) {
+    const std::string model_path = args.model.empty() ? DefaultModelPath() : args.model;
+    const gnn::Model model = gnn::Model::Load(model_path);
+    gnn::Model::SetThreads(1);
+    const std::vector<std::string> scenes = pipeline::ListGeneratedScenes(args.data);
+    const std::string cache = args.cache.empty()
+                                  ? (std::filesystem::path(args.data) / "graph-cache").string()
+                                  : args.cache;
+    pipeline::ExtractParams extract;
+    extract.fractions = {1.0};
+    eval::GraphMetricCounts counts;
+    nlohmann::json per_scene = nlohmann::json::array();
+    {
+        FrameProgress progress;
+        for (std::size_t k = 0; k < scenes.size(); ++k) {
+            progress.ShowText(fmt::format("eval: scene {}/{}", k + 1, scenes.size()));
+            const auto graphs = pipeline::LoadOrExtractTrainingGraphs(
+                scenes[k], cache, pipeline::PipelineParams{}, extract);
+            const graph::GraphSample& final_graph = graphs.back();
+            const eval::GraphMetricCounts c =
+                eval::ScoreGraph(final_graph, model.Predict(final_graph));
+            counts.Add(c);
+            nlohmann::json entry = nlohmann::json::parse(eval::GraphMetricsJson(eval::Finish(c)));
+            entry["scene"] = std::filesystem::path(scenes[k]).filename().string();
+            per_scene.push_back(entry);
+        }
+    }
+    const eval::GraphMetrics all = eval::Finish(counts);
+    std::cout << fmt::format("model {} ({})\n", model.id(), model_path);
+    PrintGraphMetrics("full", all);
+    std::string confusion = args.confusion;
+    if (confusion.empty() && !args.json_path.empty()) {
+        confusion =
+            std::filesystem::path(args.json_path).replace_extension(".confusion.png").string();
+    }
+    if (!confusion.empty()) {
+        std::vector<std::string> names(io::kClassNames.begin(), io::kClassNames.end());
+        io::WritePng(confusion,
+                     io::ConfusionMatrixImage("segment classes, mode full (" + model.id() + ")",
+                                              counts.confusion, names));
+        std::cout << "wrote " << confusion << "\n";
+    }
+    if (!args.json_path.empty()) {
+        const nlohmann::json j = {
+            {"model", model.id()},
+            {"data", args.data},
+            {"modes", {{"full", nlohmann::json::parse(eval::GraphMetricsJson(all))}}},
+            {"scenes", per_scene}};
+        io::WriteFileAtomic(args.json_path, j.dump(2) + "\n");
+    }
+    return 0;
+}
+
+int RunEval(const EvalArgs& args) {
+    if (!args.segments) return RunGraphEval(args);
     const std::vector<std::string> folders = synth::ListSceneFolders(args.data);
     if (folders.empty()) throw InputError(args.data, std::nullopt, "no generated scenes in it");
     std::vector<eval::SegmentQuality> per_scene;
@@ -103,11 +180,14 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
     auto args = std::make_shared<EvalArgs>();
     CLI::App* cmd = app.add_subcommand(
         "eval",
-        "Score the pipeline on generated scenes with ground truth (--segments: purity, "
-        "under-segmentation, coverage, matched surfel share)");
+        "Score the pipeline on generated scenes with ground truth: scene-graph recalls, mIoU and "
+        "PQ (default), or --segments: purity, under-segmentation, coverage, matched share");
     cmd->add_option("--data", args->data, "folder of generated scenes (sgfusion synth --out)")
         ->required();
     cmd->add_flag("--segments", args->segments, "segment quality against GT instances");
+    cmd->add_option("--model", args->model, "model (X.pt or X.json; default: the shipped one)");
+    cmd->add_option("--cache", args->cache, "graph cache folder (default DATA/graph-cache)");
+    cmd->add_option("--confusion", args->confusion, "confusion-matrix PNG (default beside --json)");
     cmd->add_option("--json", args->json_path, "also write the metrics as JSON to this file");
     cmd->add_option("--gt-spacing", args->gt.sample_spacing_m, "GT surface sample spacing, metres");
     AddSourceOptions(*cmd, args->source);

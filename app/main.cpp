@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
     sgf::app::RegisterBenchCommand(app, run);
     sgf::app::RegisterSynthCommand(app, run);
     sgf::app::RegisterEvalCommand(app, run);
+    sgf::app::RegisterTrainCommand(app, run);
+    sgf::app::SetInvocation(argc, argv);
 
     try {
         app.parse(argc, argv);

@@ -1,15 +1,19 @@
-// `sgfusion run PATH --out DIR --no-gnn`: the pipeline over a whole sequence, writing the
-// segmented map (segments.ply), the scene graph (graph.json) and stage times (timing.json).
+// `sgfusion run PATH --out DIR [--model M | --no-gnn]`: the pipeline over a whole sequence,
+// writing the segmented map (segments.ply), the scene graph with the network's class and
+// predicate distributions (graph.json) and stage times (timing.json).
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "app/command.h"
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
+#include "engine/gnn/model.h"
+#include "engine/graph/graph_sample.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/run_outputs.h"
 #include "engine/pipeline/sequence_run.h"
@@ -33,6 +37,12 @@ int RunRun(const RunArgs& args) {
 
     auto source = io::OpenFrameSource(args.path, args.source);
     pipeline::PrepareOutputDir(args.out);
+    // Load the model before any work: a missing or broken model is an error, never an empty graph.
+    std::optional<gnn::Model> model;
+    if (!args.pipeline.no_gnn) {
+        model.emplace(gnn::Model::Load(args.model.empty() ? DefaultModelPath() : args.model));
+        gnn::Model::SetThreads(1);
+    }
 
     pipeline::Pipeline pipe(params);
     pipeline::SequenceRunResult run;
@@ -46,19 +56,31 @@ int RunRun(const RunArgs& args) {
 
     const std::filesystem::path dir(args.out);
     const std::string scan_id = pipeline::ScanIdFromPath(args.path);
+    // Until the online GNN thread lands, the network predicts once on the final graph.
+    std::optional<pipeline::GraphPredictions> predictions;
+    if (model) {
+        const graph::GraphSample sample =
+            graph::BuildGraphSample(pipe.map(), pipe.graph(), model->config().points, 7);
+        predictions = pipeline::MakeGraphPredictions(sample, model->Predict(sample), model->id());
+    }
     pipeline::WriteFilesAtomic({
         {(dir / "segments.ply").string(), pipeline::SegmentsPly(pipe.map())},
         {(dir / "graph.json").string(),
-         Bytes(pipeline::GraphJson(pipe.graph(), params, scan_id, pipe.frames()))},
+         Bytes(pipeline::GraphJson(pipe.graph(), params, scan_id, pipe.frames(), 1,
+                                   predictions ? &*predictions : nullptr))},
         {(dir / "timing.json").string(), Bytes(run.timings.ToJson())},
     });
 
     const pipeline::StageSummary total = run.timings.Summary(pipeline::kStageNames.size() - 1);
     std::cout << fmt::format(
-        "wrote {}: segments.ply ({} stable surfels), graph.json ({} segments, {} edges), "
+        "wrote {}: segments.ply ({} stable surfels), graph.json ({} segments, {} edges{}), "
         "timing.json ({} frames{}, median {:.1f} ms per frame)\n",
         args.out, pipe.map().StableCount(), pipe.graph().nodes().size(),
-        pipe.graph().neighbours().EdgeCount(), run.timings.size(),
+        pipe.graph().neighbours().EdgeCount(),
+        predictions ? fmt::format(", {} predicted by {}", predictions->node_probs.size(),
+                                  predictions->model_id)
+                    : std::string(),
+        run.timings.size(),
         run.skipped_frames > 0 ? fmt::format(", {} skipped", run.skipped_frames) : "",
         total.median_ms);
     return 0;
@@ -74,7 +96,7 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--out", args->out, "output folder (created)")->required();
     CLI::Option* no_gnn = AddPipelineOptions(
         *cmd, args->pipeline, "reconstruction, segments and neighbour graph only (no predictions)");
-    cmd->add_option("--model", args->model, "network weights (not available yet)")
+    cmd->add_option("--model", args->model, "model (X.pt or X.json; default: the shipped one)")
         ->excludes(no_gnn);
     cmd->add_flag("--sync", args->sync, "process synchronously on one thread (the default now)");
     AddSourceOptions(*cmd, args->source);

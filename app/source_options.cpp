@@ -2,6 +2,9 @@
 
 #include "app/command.h"
 
+#include <cstdlib>
+#include <filesystem>
+
 namespace sgf::app {
 
 void AddSourceOptions(CLI::App& command, io::SourceOptions& o) {
@@ -30,10 +33,32 @@ CLI::Option* AddPipelineOptions(CLI::App& command, PipelineOptions& options,
 }
 
 pipeline::PipelineParams MakePipelineParams(const PipelineOptions& options) {
-    if (!options.no_gnn) throw UsageError("the network is not available yet (use --no-gnn)");
     pipeline::PipelineParams params;
     if (options.working_level >= 0) params.recon.pyramid.working_level = options.working_level;
     return params;
+}
+
+namespace {
+std::string& InvocationStorage() {
+    static std::string line;
+    return line;
+}
+}  // namespace
+
+void SetInvocation(int argc, char** argv) {
+    std::string& line = InvocationStorage();
+    line.clear();
+    for (int k = 0; k < argc; ++k) {
+        if (k > 0) line += ' ';
+        line += k == 0 ? std::string("sgfusion") : std::string(argv[k]);
+    }
+}
+
+const std::string& Invocation() { return InvocationStorage(); }
+
+std::string DefaultModelPath() {
+    if (const char* env = std::getenv("SGF_MODEL"); env != nullptr && *env != '\0') return env;
+    return std::string(SGF_ASSET_DIR) + "/models/sgfusion";
 }
 
 }  // namespace sgf::app

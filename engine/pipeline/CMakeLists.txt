@@ -5,5 +5,6 @@ sgf_add_module(pipeline
         run_outputs.cpp
         sequence_run.cpp
         stage_timings.cpp
-    PUBLIC_DEPS sgf_core sgf_io sgf_recon sgf_graph
+        training_data.cpp
+    PUBLIC_DEPS sgf_core sgf_io sgf_recon sgf_graph sgf_eval sgf_gnn
     PRIVATE_DEPS nlohmann_json::nlohmann_json)

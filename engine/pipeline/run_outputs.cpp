@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <filesystem>
 #include <system_error>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/graph/instances.h"
 #include "engine/io/image_io.h"
 
 namespace sgf::pipeline {
@@ -81,16 +83,90 @@ std::vector<std::uint8_t> SegmentsPly(const recon::SurfelMap& map) {
     return out;
 }
 
+GraphPredictions MakeGraphPredictions(const graph::GraphSample& sample, const gnn::Prediction& p,
+                                      const std::string& model_id, float predicate_threshold) {
+    GraphPredictions out;
+    out.model_id = model_id;
+    out.predicate_threshold = predicate_threshold;
+    std::vector<int> top(sample.nodes());
+    for (std::size_t i = 0; i < sample.nodes(); ++i) {
+        std::array<float, io::kNumClasses> row{};
+        std::copy(p.ClassRow(i), p.ClassRow(i) + io::kNumClasses, row.begin());
+        out.node_probs[sample.node_ids[i]] = row;
+        out.node_weight[sample.node_ids[i]] = 1.0f;
+        top[i] = p.ArgmaxClass(i);
+    }
+    std::vector<graph::SamePartEdge> same_part;
+    for (std::size_t e = 0; e < sample.edges(); ++e) {
+        const auto key = std::pair{sample.node_ids[static_cast<std::size_t>(sample.edge_from[e])],
+                                   sample.node_ids[static_cast<std::size_t>(sample.edge_to[e])]};
+        std::array<float, io::kNumPredicates> row{};
+        std::copy(p.PredicateRow(e), p.PredicateRow(e) + io::kNumPredicates, row.begin());
+        out.edge_probs[key] = row;
+        out.edge_weight[key] = 1.0f;
+        same_part.push_back({sample.edge_from[e], sample.edge_to[e], row[io::kSamePart]});
+    }
+    const std::vector<SegmentId> instance =
+        graph::InstancesFromSamePart(sample.node_ids, top, same_part, predicate_threshold);
+    for (std::size_t i = 0; i < sample.nodes(); ++i) out.instance[sample.node_ids[i]] = instance[i];
+    return out;
+}
+
+namespace {
+
+template <std::size_t N>
+std::size_t Argmax(const std::array<float, N>& row) {
+    return static_cast<std::size_t>(std::max_element(row.begin(), row.end()) - row.begin());
+}
+
+}  // namespace
+
 std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& params,
-                      const std::string& scan_id, int frames_processed, int indent) {
+                      const std::string& scan_id, int frames_processed, int indent,
+                      const GraphPredictions* predictions) {
     nlohmann::json segments = nlohmann::json::array();
-    for (const auto& [id, p] : graph.nodes()) segments.push_back(SegmentJson(p, graph));
+    for (const auto& [id, p] : graph.nodes()) {
+        nlohmann::json seg = SegmentJson(p, graph);
+        if (predictions != nullptr) {
+            if (const auto it = predictions->node_probs.find(id);
+                it != predictions->node_probs.end()) {
+                seg["class"] = std::string(io::kClassNames[Argmax(it->second)]);
+                seg["class_probs"] = it->second;
+                seg["fusion_weight"] = predictions->node_weight.at(id);
+                seg["instance"] = predictions->instance.at(id).value();
+            }
+        }
+        segments.push_back(seg);
+    }
     nlohmann::json edges = nlohmann::json::array();
     for (const auto& [a, b] : graph.Edges()) {
-        const graph::EdgeDescriptor d = graph.Descriptor(a, b);
-        edges.push_back({{"from", a.value()}, {"to", b.value()}, {"descriptor", d}});
+        if (predictions == nullptr) {
+            edges.push_back(
+                {{"from", a.value()}, {"to", b.value()}, {"descriptor", graph.Descriptor(a, b)}});
+            continue;
+        }
+        for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
+            nlohmann::json e = {{"from", from.value()},
+                                {"to", to.value()},
+                                {"descriptor", graph.Descriptor(from, to)}};
+            if (const auto it = predictions->edge_probs.find({from, to});
+                it != predictions->edge_probs.end()) {
+                nlohmann::json names = nlohmann::json::array();
+                for (int k = 0; k < io::kNumPredicates; ++k) {
+                    if (it->second[static_cast<std::size_t>(k)] >=
+                        predictions->predicate_threshold) {
+                        names.push_back(
+                            std::string(io::kPredicateNames[static_cast<std::size_t>(k)]));
+                    }
+                }
+                e["predicate_probs"] = it->second;
+                e["predicates"] = names;
+                e["fusion_weight"] = predictions->edge_weight.at({from, to});
+            }
+            edges.push_back(e);
+        }
     }
-    const nlohmann::json j = {
+    nlohmann::json j = {
         {"scan_id", scan_id},
         {"frames", frames_processed},
         {"params", nlohmann::json::parse(PipelineParamsToJson(params, -1))},
@@ -99,6 +175,33 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
          "log(L_from/L_to)"},
         {"segments", segments},
         {"edges", edges}};
+    if (predictions != nullptr) {
+        j["model"] = predictions->model_id;
+        nlohmann::json classes = nlohmann::json::array(), preds = nlohmann::json::array();
+        for (auto n : io::kClassNames) classes.push_back(std::string(n));
+        for (auto n : io::kPredicateNames) preds.push_back(std::string(n));
+        j["labels"] = {{"classes", classes}, {"predicates", preds}};
+        j["predicate_threshold"] = predictions->predicate_threshold;
+        // Instances: members grouped by instance id; class from the summed, weighted
+        // distributions of the members.
+        std::map<SegmentId, std::vector<SegmentId>> members;
+        for (const auto& [seg, inst] : predictions->instance) members[inst].push_back(seg);
+        nlohmann::json instances = nlohmann::json::array();
+        for (const auto& [inst, segs] : members) {
+            std::array<float, io::kNumClasses> sum{};
+            nlohmann::json ids = nlohmann::json::array();
+            for (SegmentId s : segs) {
+                ids.push_back(s.value());
+                const auto& row = predictions->node_probs.at(s);
+                const float w = predictions->node_weight.at(s);
+                for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += w * row[k];
+            }
+            instances.push_back({{"id", inst.value()},
+                                 {"class", std::string(io::kClassNames[Argmax(sum)])},
+                                 {"segments", ids}});
+        }
+        j["instances"] = instances;
+    }
     return j.dump(indent);
 }
 

@@ -2,12 +2,17 @@
 /// The files `sgfusion run --no-gnn` writes: segments.ply, graph.json, timing.json (formats in
 /// docs/PIPELINE.md, "Outputs"), and an all-or-nothing writer for a set of files.
 
+#include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "engine/gnn/model.h"
+#include "engine/graph/graph_sample.h"
 #include "engine/graph/scene_graph.h"
+#include "engine/io/label_set.h"
 #include "engine/pipeline/pipeline_params.h"
 #include "engine/recon/surfel_map.h"
 
@@ -21,10 +26,29 @@ std::vector<std::uint8_t> SegmentsPly(const recon::SurfelMap& map);
 /// Bytes per vertex of SegmentsPly.
 inline constexpr std::size_t kSegmentsPlyVertexBytes = 3 * 4 + 4 + 3 * 4 + 3 + 4 + 4;
 
+/// The network's beliefs about the graph, keyed by segment ids (what graph.json reports).
+struct GraphPredictions {
+    std::string model_id;
+    float predicate_threshold = 0.5f;  ///< a predicate is listed when at least this probable
+    std::map<SegmentId, std::array<float, io::kNumClasses>> node_probs;
+    std::map<SegmentId, float> node_weight;  ///< fusion weight (1 for a single prediction)
+    std::map<std::pair<SegmentId, SegmentId>, std::array<float, io::kNumPredicates>> edge_probs;
+    std::map<std::pair<SegmentId, SegmentId>, float> edge_weight;
+    std::map<SegmentId, SegmentId> instance;  ///< segment -> instance (smallest member id)
+};
+
+/// Predictions of `model` output `p` for the graph of `sample`, with instances from `same part`.
+GraphPredictions MakeGraphPredictions(const graph::GraphSample& sample, const gnn::Prediction& p,
+                                      const std::string& model_id,
+                                      float predicate_threshold = 0.5f);
+
 /// graph.json text: scan id, frames processed, parameters, segments with their properties and
-/// neighbour edges (a < b) with the 11-d descriptor of a -> b.
+/// neighbour edges with the 11-d descriptor of from -> to. Without predictions one entry per
+/// neighbour pair (from < to); with them one entry per direction, class and predicate
+/// distributions, fusion weights, instances and the label sets (docs/FORMATS.md).
 std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& params,
-                      const std::string& scan_id, int frames_processed, int indent = 1);
+                      const std::string& scan_id, int frames_processed, int indent = 1,
+                      const GraphPredictions* predictions = nullptr);
 
 /// The scan id of a sequence path: its last component without a trailing slash or extension.
 std::string ScanIdFromPath(const std::string& path);
