@@ -27,8 +27,9 @@ demo: build
 	mkdir -p out/demo
 	$(SGFUSION) synth --out out/demo/synth --scenes 1 --seed 1
 	$(SGFUSION) info $(DEMO_SCENE)
-	$(SGFUSION) run $(DEMO_SCENE) --out out/demo/run --no-gnn
+	$(SGFUSION) run $(DEMO_SCENE) --out out/demo/run
 	$(SGFUSION) snapshot $(DEMO_SCENE) --out out/demo/segments.png --mode segments
+	$(SGFUSION) snapshot $(DEMO_SCENE) --out out/demo/semantic.png --mode semantic
 	$(SGFUSION) snapshot $(SAMPLE) --out out/demo/snapshot.png
 
 # Every test through CTest; a virtual X server lets the window tests run headless.
@@ -39,6 +40,7 @@ test: build
 screenshots: build
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/demo-snapshot.png
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/kitchen-segments.png --mode segments
+	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/kitchen-semantic.png --mode semantic
 	$(SGFUSION) synth --out out/screenshots/synth --scenes 4 --seed 6 --frames 300
 	$(SGFUSION) synth --contact-sheet out/screenshots/synth --out screenshots/synth-contact-sheet.png --per-scene 3
 

@@ -31,6 +31,7 @@ struct EvalArgs {
     std::string model;
     std::string cache;
     std::string confusion;
+    double edge_keep = 1.0;
     io::SourceOptions source;
     eval::GtSurfaceParams gt;
     eval::SegmentQualityParams quality;
@@ -114,7 +115,9 @@ int RunGraphEval(const EvalArgs& args) {
             progress.ShowText(fmt::format("eval: scene {}/{}", k + 1, scenes.size()));
             const auto graphs = pipeline::LoadOrExtractTrainingGraphs(
                 scenes[k], cache, pipeline::PipelineParams{}, extract);
-            const graph::GraphSample& final_graph = graphs.back();
+            const graph::GraphSample final_graph =
+                args.edge_keep < 1.0 ? graph::SubsampleEdges(graphs.back(), args.edge_keep, 17)
+                                     : graphs.back();
             const eval::GraphMetricCounts c =
                 eval::ScoreGraph(final_graph, model.Predict(final_graph));
             counts.Add(c);
@@ -124,7 +127,10 @@ int RunGraphEval(const EvalArgs& args) {
         }
     }
     const eval::GraphMetrics all = eval::Finish(counts);
-    std::cout << fmt::format("model {} ({})\n", model.id(), model_path);
+    std::cout << fmt::format("model {} ({}){}\n", model.id(), model_path,
+                             args.edge_keep < 1.0
+                                 ? fmt::format(", {:.0f}% of edges", 100 * args.edge_keep)
+                                 : std::string());
     PrintGraphMetrics("full", all);
     std::string confusion = args.confusion;
     if (confusion.empty() && !args.json_path.empty()) {
@@ -142,6 +148,7 @@ int RunGraphEval(const EvalArgs& args) {
         const nlohmann::json j = {
             {"model", model.id()},
             {"data", args.data},
+            {"edge_keep", args.edge_keep},
             {"modes", {{"full", nlohmann::json::parse(eval::GraphMetricsJson(all))}}},
             {"scenes", per_scene}};
         io::WriteFileAtomic(args.json_path, j.dump(2) + "\n");
@@ -186,6 +193,9 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
         ->required();
     cmd->add_flag("--segments", args->segments, "segment quality against GT instances");
     cmd->add_option("--model", args->model, "model (X.pt or X.json; default: the shipped one)");
+    cmd->add_option("--edge-keep", args->edge_keep,
+                    "keep this share of neighbour edges (the paper's 50% ablation)")
+        ->check(CLI::Range(0.01, 1.0));
     cmd->add_option("--cache", args->cache, "graph cache folder (default DATA/graph-cache)");
     cmd->add_option("--confusion", args->confusion, "confusion-matrix PNG (default beside --json)");
     cmd->add_option("--json", args->json_path, "also write the metrics as JSON to this file");

@@ -7,10 +7,14 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <unordered_map>
 
 #include "app/command.h"
 #include "engine/core/point_cloud.h"
+#include "engine/gnn/model.h"
+#include "engine/graph/graph_sample.h"
 #include "engine/io/image_io.h"
+#include "engine/io/label_set.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/render/orbit_camera.h"
 #include "engine/render/renderer.h"
@@ -28,7 +32,8 @@ struct SnapshotArgs {
     int width = 960;
     int height = 720;
     std::string view = "camera";
-    std::string mode = "points";  // points: naive back-projection; rgb / segments: the map
+    std::string mode = "points";  // points: naive back-projection; rgb / segments / semantic: map
+    std::string model;            // semantic: the model (default: the shipped one)
     long long frame = -1;         // map modes: process up to this frame index (-1: all)
     double pullback_m = 0.6;      // camera view: step back from the first frame's pose
     double hfov_deg = 80.0;
@@ -98,15 +103,35 @@ OrientedPointCloud MapCloud(io::FrameSource& source, const SnapshotArgs& args, P
         pipe.Step(frame);
     }
     const recon::SurfelMap& map = pipe.map();
+    // semantic: the network's class per predicted segment (one prediction on the final map).
+    std::unordered_map<std::int64_t, int> segment_class;
+    if (args.mode == "semantic") {
+        const gnn::Model model =
+            gnn::Model::Load(args.model.empty() ? DefaultModelPath() : args.model);
+        gnn::Model::SetThreads(1);
+        const graph::GraphSample sample =
+            graph::BuildGraphSample(map, pipe.graph(), model.config().points, 7);
+        const gnn::Prediction p = model.Predict(sample);
+        for (std::size_t k = 0; k < sample.nodes(); ++k) {
+            segment_class[sample.node_ids[k].value()] = p.ArgmaxClass(k);
+        }
+    }
+    const auto color_of = [&](std::size_t i) -> Rgb8 {
+        const std::int64_t seg = pipe.inseg().ResolveSegment(map.label(i)).value();
+        if (args.mode == "segments") return SegmentColor(seg);
+        if (args.mode == "semantic") {
+            const auto it = segment_class.find(seg);
+            return it == segment_class.end() ? Rgb8{110, 110, 110} : io::ClassColor(it->second);
+        }
+        return map.colors()[i];
+    };
     OrientedPointCloud cloud;
     for (std::size_t i = 0; i < map.size(); ++i) {
         if (!map.stable(i)) continue;
         cloud.positions.push_back(map.positions()[i]);
         cloud.normals.push_back(map.normals()[i]);
         cloud.radii_m.push_back(map.radii_m()[i]);
-        cloud.colors.push_back(args.mode == "segments"
-                                   ? SegmentColor(pipe.inseg().ResolveSegment(map.label(i)).value())
-                                   : map.colors()[i]);
+        cloud.colors.push_back(color_of(i));
     }
     return cloud;
 }
@@ -172,9 +197,11 @@ void RegisterSnapshotCommand(CLI::App& app, CommandRun& run) {
                     "camera (behind the first frame) or orbit (framing the cloud)")
         ->check(CLI::IsMember({"camera", "orbit"}));
     cmd->add_option("--mode", args->mode,
-                    "points (first frames back-projected), rgb or segments (the pipeline's "
-                    "surfel map)")
-        ->check(CLI::IsMember({"points", "rgb", "segments"}));
+                    "points (first frames back-projected), rgb, segments or semantic (the "
+                    "pipeline's surfel map; semantic: predicted class colours, grey = not "
+                    "predicted)")
+        ->check(CLI::IsMember({"points", "rgb", "segments", "semantic"}));
+    cmd->add_option("--model", args->model, "semantic mode: model (default: the shipped one)");
     cmd->add_option("--frame", args->frame, "map modes: stop after this frame number (-1: all)");
     cmd->add_option("--pullback", args->pullback_m, "camera view: metres behind the first frame");
     cmd->add_option("--hfov", args->hfov_deg, "horizontal field of view, degrees")

@@ -162,6 +162,35 @@ GraphSample BuildGraphSample(const recon::SurfelMap& map, const SceneGraph& grap
     return s;
 }
 
+GraphSample SubsampleEdges(const GraphSample& s, double share, std::uint64_t seed) {
+    GraphSample out = s;
+    out.edge_from.clear();
+    out.edge_to.clear();
+    out.edge_descriptor.clear();
+    out.edge_predicates.clear();
+    for (std::size_t e = 0; e < s.edges(); ++e) {
+        const auto a = s.node_ids[static_cast<std::size_t>(s.edge_from[e])].value();
+        const auto b = s.node_ids[static_cast<std::size_t>(s.edge_to[e])].value();
+        std::uint64_t z = seed ^
+                          (static_cast<std::uint64_t>(std::min(a, b)) * 0x9e3779b97f4a7c15ull) ^
+                          (static_cast<std::uint64_t>(std::max(a, b)) * 0xc2b2ae3d27d4eb4full);
+        z = (z ^ (z >> 31)) * 0xbf58476d1ce4e5b9ull;
+        z ^= z >> 29;
+        if (static_cast<double>(z % 1000000) >= share * 1000000.0) continue;
+        out.edge_from.push_back(s.edge_from[e]);
+        out.edge_to.push_back(s.edge_to[e]);
+        const auto d =
+            s.edge_descriptor.begin() + static_cast<std::ptrdiff_t>(e * kEdgeDescriptorSize);
+        out.edge_descriptor.insert(out.edge_descriptor.end(), d, d + kEdgeDescriptorSize);
+        if (s.labelled()) {
+            const auto p =
+                s.edge_predicates.begin() + static_cast<std::ptrdiff_t>(e * io::kNumPredicates);
+            out.edge_predicates.insert(out.edge_predicates.end(), p, p + io::kNumPredicates);
+        }
+    }
+    return out;
+}
+
 void WriteGraphSamples(const std::string& path, const std::vector<GraphSample>& graphs) {
     Writer w;
     w.Raw(kMagic, sizeof(kMagic));

@@ -64,6 +64,11 @@ std::array<float, kNodeGeometrySize> NodeGeometry(const SegmentProperties& p, fl
 GraphSample BuildGraphSample(const recon::SurfelMap& map, const SceneGraph& graph,
                              int points_per_node, std::uint64_t seed, bool all_nodes = false);
 
+/// A copy of `s` that keeps about `share` of its neighbour pairs (both directions of a pair stay
+/// or go together), chosen by a hash of the pair's segment ids and `seed` (the paper's "50% of
+/// edges" evaluation).
+GraphSample SubsampleEdges(const GraphSample& s, double share, std::uint64_t seed);
+
 /// Writes graphs to `path` atomically in the project's binary cache format (versioned, little
 /// endian). Throws OutputError.
 void WriteGraphSamples(const std::string& path, const std::vector<GraphSample>& graphs);

@@ -144,11 +144,22 @@ TEST(RunCliTest, Help) {
     EXPECT_EQ(usage.status, 2) << usage.out;
 }
 
-TEST(RunCliTest, WithoutNoGnnFailsWithStatus2) {
-    const fs::path out = TempDir("gnn") / "result";
-    const Result r = RunSgfusion("run " + kSample + " --out " + out.string());
-    EXPECT_EQ(r.status, 2) << r.out;
-    EXPECT_EQ(r.out, "sgfusion: error: the network is not available yet (use --no-gnn)\n");
+TEST(RunCliTest, MissingOrBrokenModelIsAnErrorNotAnEmptyGraph) {
+    const fs::path dir = TempDir("gnn");
+    const fs::path out = dir / "result";
+    Result r = RunSgfusion("run " + kSample + " --out " + out.string() + " --model " +
+                           (dir / "nothing").string());
+    EXPECT_EQ(r.status, 3) << r.out;
+    EXPECT_NE(r.out.find((dir / "nothing.json").string()), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("cannot open model file"), std::string::npos) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_FALSE(fs::exists(out / "graph.json"));
+
+    std::ofstream(dir / "broken.json") << "{\"format\": \"sgfusion-model\", \"format_ver";
+    r = RunSgfusion("run " + kSample + " --out " + out.string() + " --model " +
+                    (dir / "broken.pt").string());
+    EXPECT_EQ(r.status, 3) << r.out;
+    EXPECT_NE(r.out.find("not valid JSON"), std::string::npos) << r.out;
     EXPECT_FALSE(fs::exists(out / "graph.json"));
 }
 

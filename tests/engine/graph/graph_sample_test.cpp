@@ -2,6 +2,7 @@
 #include "engine/graph/graph_sample.h"
 
 #include <filesystem>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -91,6 +92,26 @@ TEST(NodeGeometryTest, LogsOfClampedSides) {
     EXPECT_NEAR(g[5], std::log(1e-3f), 1e-5);
     EXPECT_NEAR(g[6], std::log(2.0f * 0.5f * 1e-3f), 1e-5);
     EXPECT_NEAR(g[7], std::log(2.0f), 1e-6);
+}
+
+}  // namespace
+}  // namespace sgf::graph
+
+namespace sgf::graph {
+namespace {
+
+TEST(SubsampleEdgesTest, KeepsPairsTogetherAndAboutTheShare) {
+    const GraphSample g = sgf::testing::ToyGraph(30, 4, 1);  // 870 directed edges
+    const GraphSample half = SubsampleEdges(g, 0.5, 17);
+    EXPECT_EQ(half.nodes(), g.nodes());
+    EXPECT_NEAR(static_cast<double>(half.edges()) / g.edges(), 0.5, 0.08);
+    std::set<std::pair<int, int>> kept;
+    for (std::size_t e = 0; e < half.edges(); ++e)
+        kept.insert({half.edge_from[e], half.edge_to[e]});
+    for (const auto& [a, b] : kept) EXPECT_TRUE(kept.count({b, a})) << a << "-" << b;
+    EXPECT_EQ(half.edge_predicates.size(), half.edges() * io::kNumPredicates);
+    EXPECT_EQ(SubsampleEdges(g, 0.5, 17).edge_from, half.edge_from);  // deterministic
+    EXPECT_EQ(SubsampleEdges(g, 1.0, 17).edges(), g.edges());
 }
 
 }  // namespace

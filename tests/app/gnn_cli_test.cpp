@@ -1,0 +1,157 @@
+// The network end to end: `sgfusion train` on a generated scene (a tiny model, a few hundred
+// steps), `sgfusion eval` of the shipped model on a small fixed generated set against bounds,
+// and `sgfusion run` writing the shipped model's predictions into graph.json.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/image_io.h"
+#include "tests/support/cli.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using sgf::testing::RunSgfusion;
+using Result = sgf::testing::CliResult;
+
+fs::path TempDir(const std::string& name) { return sgf::testing::FreshTempDir("gnn-cli", name); }
+
+nlohmann::json ReadJson(const fs::path& p) {
+    return nlohmann::json::parse(sgf::io::ReadTextFile(p.string()));
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const fs::path& p) {
+    std::ifstream in(p);
+    std::vector<std::vector<std::string>> rows;
+    for (std::string line; std::getline(in, line);) {
+        std::vector<std::string> row;
+        std::size_t start = 0;
+        for (std::size_t k = 0; k <= line.size(); ++k) {
+            if (k == line.size() || line[k] == ',') {
+                row.push_back(line.substr(start, k - start));
+                start = k + 1;
+            }
+        }
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+// A small network (the shipped one is trained by the command in docs/NETWORK.md).
+constexpr const char* kTinyConfig = R"({"network": {"name": "tiny", "points": 64, "node_dim": 64,
+  "edge_dim": 64, "hidden_dim": 96, "heads": 2}, "max_nodes": 24})";
+
+TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
+    const fs::path dir = TempDir("train");
+    const Result synth = RunSgfusion("synth --out " + (dir / "train").string() +
+                                     " --scenes 2 --seed 21 --frames 150");
+    ASSERT_EQ(synth.status, 0) << synth.out;
+    const Result val =
+        RunSgfusion("synth --out " + (dir / "val").string() + " --scenes 1 --seed 22 --frames 150");
+    ASSERT_EQ(val.status, 0) << val.out;
+    std::ofstream(dir / "tiny.json") << kTinyConfig;
+    const fs::path model = dir / "models" / "tiny";
+    const Result train =
+        RunSgfusion("train --data " + (dir / "train").string() + " --val " +
+                    (dir / "val").string() + " --out " + model.string() + " --config " +
+                    (dir / "tiny.json").string() + " --epochs 40 --max-steps 320");
+    ASSERT_EQ(train.status, 0) << train.out;
+    for (const char* ext : {".pt", ".json", ".train.csv", ".train.png"}) {
+        EXPECT_TRUE(fs::exists(model.string() + ext)) << ext;
+    }
+    const auto csv = ReadCsv(model.string() + ".train.csv");
+    ASSERT_GE(csv.size(), 6u);
+    EXPECT_EQ(csv[0][2], "train_loss");
+    const double first = std::stod(csv[1][2]), last = std::stod(csv.back()[2]);
+    EXPECT_LT(last, 0.8 * first) << "first epoch " << first << ", last " << last;
+    const nlohmann::json meta = ReadJson(model.string() + ".json");
+    EXPECT_EQ(meta.at("network").at("node_dim"), 64);
+    EXPECT_EQ(meta.at("training").at("steps"), 320);
+    EXPECT_EQ(meta.at("training").at("train_scenes"), 2);
+    EXPECT_NE(meta.at("training").at("command_line").get<std::string>().find("train --data"),
+              std::string::npos);
+    // Chance over 20 classes is 0.05; walls and floor alone are a fifth of the segments.
+    const double object_r1 = meta.at("validation").at("object_r1").get<double>();
+    const double predicate_r1 = meta.at("validation").at("predicate_r1").get<double>();
+    RecordProperty("object_r1", std::to_string(object_r1));
+    RecordProperty("predicate_r1", std::to_string(predicate_r1));
+    EXPECT_GT(object_r1, 0.15) << train.out;
+    EXPECT_GT(predicate_r1, 0.3) << train.out;
+
+    // A second run loads the cached graphs instead of re-running the reconstruction.
+    const Result again =
+        RunSgfusion("train --data " + (dir / "train").string() + " --val " +
+                    (dir / "val").string() + " --out " + (dir / "models" / "again").string() +
+                    " --config " + (dir / "tiny.json").string() + " --max-steps 10");
+    ASSERT_EQ(again.status, 0) << again.out;
+    EXPECT_NE(again.out.find("train: 2 scenes (2 from the cache)"), std::string::npos) << again.out;
+    fs::remove_all(dir);
+}
+
+// Bounds for the shipped model on this set, set below the measured figures (docs/RESULTS.md).
+constexpr double kMinObjectR1 = 0.3;
+constexpr double kMinPredicateR1 = 0.5;
+constexpr double kMinMiou = 0.2;
+
+// The shipped model on scenes it never saw (dataset seed 5; the training set used seed 100).
+TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
+    const fs::path dir = TempDir("eval");
+    const Result synth =
+        RunSgfusion("synth --out " + (dir / "data").string() + " --scenes 2 --seed 5 --frames 200");
+    ASSERT_EQ(synth.status, 0) << synth.out;
+    const fs::path json = dir / "eval.json";
+    const Result eval =
+        RunSgfusion("eval --data " + (dir / "data").string() + " --json " + json.string());
+    ASSERT_EQ(eval.status, 0) << eval.out;
+    EXPECT_NE(eval.out.find("object R@1"), std::string::npos) << eval.out;
+    EXPECT_TRUE(fs::exists(dir / "eval.confusion.png"));
+    const nlohmann::json j = ReadJson(json);
+    const nlohmann::json& full = j.at("modes").at("full");
+    for (const char* key : {"object_r1", "object_r3", "predicate_r1", "predicate_r2",
+                            "relationship_r1", "relationship_r3", "miou", "pq", "sq", "rq"}) {
+        ASSERT_TRUE(full.contains(key)) << key;
+        RecordProperty(key, std::to_string(full.at(key).get<double>()));
+    }
+    EXPECT_EQ(full.at("scenes"), 2);
+    EXPECT_GE(full.at("object_r3").get<double>(), full.at("object_r1").get<double>());
+    EXPECT_GE(full.at("predicate_r2").get<double>(), full.at("predicate_r1").get<double>());
+    EXPECT_GE(full.at("object_r1").get<double>(), kMinObjectR1) << eval.out;
+    EXPECT_GE(full.at("predicate_r1").get<double>(), kMinPredicateR1) << eval.out;
+    EXPECT_GE(full.at("miou").get<double>(), kMinMiou) << eval.out;
+    fs::remove_all(dir);
+}
+
+TEST(GnnCliTest, RunWritesTheShippedModelsPredictions) {
+    const fs::path out = TempDir("run") / "result";
+    const Result r =
+        RunSgfusion("run " + sgf::testing::kRealSample + " --out " + out.string() + " --stride 2");
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("predicted by sgf-"), std::string::npos) << r.out;
+    const nlohmann::json g = ReadJson(out / "graph.json");
+    EXPECT_EQ(g.at("model").get<std::string>().rfind("sgf-", 0), 0u);
+    EXPECT_EQ(g.at("labels").at("classes").size(), 20u);
+    int predicted = 0;
+    for (const auto& s : g.at("segments")) {
+        if (!s.contains("class_probs")) continue;
+        ++predicted;
+        double sum = 0;
+        for (const auto& p : s.at("class_probs")) sum += p.get<double>();
+        EXPECT_NEAR(sum, 1.0, 1e-3);
+        EXPECT_GE(s.at("surfels").get<int>(), 512);
+        EXPECT_TRUE(s.contains("instance"));
+    }
+    EXPECT_GE(predicted, 3) << "the sample has several large segments";
+    int with_probs = 0;
+    for (const auto& e : g.at("edges")) with_probs += e.contains("predicate_probs");
+    EXPECT_GT(with_probs, 0);
+    std::size_t members = 0;
+    for (const auto& inst : g.at("instances")) members += inst.at("segments").size();
+    EXPECT_EQ(members, static_cast<std::size_t>(predicted));
+}
+
+}  // namespace
