@@ -67,7 +67,7 @@ ColorImage LinePlot(const std::string& title, const std::string& x_label,
         cv::line(img, {area.x, gy}, {area.x + area.width, gy}, cv::Scalar(225, 225, 225), 1);
         cv::line(img, {gx, area.y}, {gx, area.y + area.height}, cv::Scalar(225, 225, 225), 1);
         Text(img, Tick(fy), {4, gy + 4}, 0.4);
-        Text(img, Tick(fx), {gx - 14, area.y + area.height + 18}, 0.4);
+        Text(img, Tick(fx), {std::min(gx - 14, width - 42), area.y + area.height + 18}, 0.4);
     }
     cv::rectangle(img, area, cv::Scalar(90, 90, 90), 1);
     for (const PlotSeries& s : series) {
@@ -79,9 +79,9 @@ ColorImage LinePlot(const std::string& title, const std::string& x_label,
         if (pts.size() == 1) cv::circle(img, pts[0], 3, Bgr(s.color), cv::FILLED);
         if (pts.size() > 1) cv::polylines(img, pts, false, Bgr(s.color), 2, cv::LINE_AA);
     }
-    Text(img, title, {left, 26}, 0.6, cv::Scalar(0, 0, 0));
+    Text(img, title, {left, 20}, 0.6, cv::Scalar(0, 0, 0));
     Text(img, x_label, {area.x + area.width / 2 - 30, height - 12});
-    Text(img, y_label, {4, 26 + 0}, 0.4);
+    Text(img, y_label, {4, top - 6}, 0.4);
     int ly = top + 18;
     for (const PlotSeries& s : series) {
         const int lx = area.x + area.width - 190;

@@ -75,7 +75,8 @@ TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
     EXPECT_EQ(meta.at("training").at("train_scenes"), 2);
     EXPECT_NE(meta.at("training").at("command_line").get<std::string>().find("train --data"),
               std::string::npos);
-    // Chance over 20 classes is 0.05; walls and floor alone are a fifth of the segments.
+    // Chance over 20 classes is 0.05. Measured when written: object R@1 0.278, predicate R@1
+    // 0.367 (deterministic: one thread, fixed seeds).
     const double object_r1 = meta.at("validation").at("object_r1").get<double>();
     const double predicate_r1 = meta.at("validation").at("predicate_r1").get<double>();
     RecordProperty("object_r1", std::to_string(object_r1));
@@ -93,10 +94,11 @@ TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
     fs::remove_all(dir);
 }
 
-// Bounds for the shipped model on this set, set below the measured figures (docs/RESULTS.md).
-constexpr double kMinObjectR1 = 0.3;
-constexpr double kMinPredicateR1 = 0.5;
-constexpr double kMinMiou = 0.2;
+// Bounds for the shipped model on this set, below the figures measured when it was trained:
+// object R@1 0.750, predicate R@1 0.857, relationship R@1 0.635, mIoU 0.478, PQ 51.2.
+constexpr double kMinObjectR1 = 0.6;
+constexpr double kMinPredicateR1 = 0.7;
+constexpr double kMinMiou = 0.35;
 
 // The shipped model on scenes it never saw (dataset seed 5; the training set used seed 100).
 TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
