@@ -41,6 +41,8 @@ screenshots: build
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/demo-snapshot.png
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/kitchen-segments.png --mode segments
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/kitchen-semantic.png --mode semantic
+	$(SGFUSION) synth --out out/demo/synth --scenes 1 --seed 1
+	$(SGFUSION) snapshot $(DEMO_SCENE) --out screenshots/demo-semantic.png --mode semantic --view orbit
 	$(SGFUSION) synth --out out/screenshots/synth --scenes 4 --seed 6 --frames 300
 	$(SGFUSION) synth --contact-sheet out/screenshots/synth --out screenshots/synth-contact-sheet.png --per-scene 3
 
