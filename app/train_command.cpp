@@ -33,6 +33,7 @@ struct TrainArgs {
     std::string out;
     std::string config;
     std::string cache;
+    std::string init;
     double val_share = 0.15;
     int epochs = -1;
     int max_steps = -1;
@@ -146,6 +147,11 @@ int RunTrain(const TrainArgs& args) {
     std::cout << fmt::format("training graphs: {} nodes, {} directed edges ({} labelled)\n",
                              counts.nodes, counts.edges, counts.labelled_edges);
 
+    std::optional<gnn::Model> init;
+    if (!args.init.empty()) {
+        init.emplace(gnn::Model::Load(args.init));
+        config.network = init->config();
+    }
     std::optional<gnn::TrainResult> trained;
     {
         FrameProgress progress;
@@ -185,6 +191,7 @@ int RunTrain(const TrainArgs& args) {
                          {"config", json::parse(gnn::TrainConfigToJson(config))},
                          {"pipeline", json::parse(pipeline::PipelineParamsToJson(params))},
                          {"data", args.data},
+          {"init", init ? json(init->id()) : json(nullptr)},
                          {"train_scenes", train.scenes.size()},
                          {"val_scenes", val.scenes.size()},
                          {"train_scene_seeds", seeds_train},
@@ -230,6 +237,8 @@ void RegisterTrainCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--val-share", args->val_share, "share of --data scenes held out by seed")
         ->check(CLI::Range(0.0, 0.9));
     cmd->add_option("--cache", args->cache, "graph cache folder (default DATA/graph-cache)");
+    cmd->add_option("--init", args->init,
+                    "start from this model's weights (and network configuration)");
     cmd->add_option("--epochs", args->epochs, "epochs (one step per training graph each)");
     cmd->add_option("--max-steps", args->max_steps, "stop after this many steps");
     cmd->add_option("--seed", args->seed, "seed of initialisation and sampling");

@@ -283,7 +283,7 @@ EpochLog Validate(const Model& model, const std::vector<GraphSample>& graphs,
 
 TrainResult Train(const std::vector<GraphSample>& train, const std::vector<GraphSample>& val,
                   const TrainConfig& config, const TrainProgress& progress,
-                  const EpochCallback& on_epoch) {
+                  const EpochCallback& on_epoch, const Model* init) {
     std::vector<const GraphSample*> usable;
     for (const GraphSample& g : train) {
         if (!g.labelled()) continue;
@@ -294,22 +294,25 @@ TrainResult Train(const std::vector<GraphSample>& train, const std::vector<Graph
     if (usable.empty()) throw std::invalid_argument("no training graph has a labelled segment");
     Model::SetThreads(config.threads);
 
-    TrainResult result{Model::Create(config.network, config.seed), {}, {}, 0};
+    TrainConfig cfg = config;
+    if (init != nullptr) cfg.network = init->config();
+    TrainResult result{Model::Create(cfg.network, cfg.seed), {}, {}, 0};
     SceneGraphNet& net = result.model.impl().net;
+    if (init != nullptr) LoadState(net, SaveState(init->impl().net));
     net->train();
     const LabelCounts counts = CountLabels(train);
     const LossWeights weights = MakeWeights(counts);
     torch::optim::AdamW optimizer(net->parameters(),
-                                  torch::optim::AdamWOptions(config.learning_rate)
+                                  torch::optim::AdamWOptions(cfg.learning_rate)
                                       .amsgrad(true)
-                                      .weight_decay(config.weight_decay));
-    std::mt19937_64 rng(config.seed);
-    torch::Generator gen = at::make_generator<at::CPUGeneratorImpl>(config.seed + 1);
+                                      .weight_decay(cfg.weight_decay));
+    std::mt19937_64 rng(cfg.seed);
+    torch::Generator gen = at::make_generator<at::CPUGeneratorImpl>(cfg.seed + 1);
 
     const int per_epoch = static_cast<int>(usable.size());
-    int total = config.epochs * per_epoch;
-    if (config.max_steps > 0)
-        total = std::min(total > 0 ? total : config.max_steps, config.max_steps);
+    int total = cfg.epochs * per_epoch;
+    if (cfg.max_steps > 0)
+        total = std::min(total > 0 ? total : cfg.max_steps, cfg.max_steps);
     const auto start = std::chrono::steady_clock::now();
     std::string best_state;
     double best_score = -1.0;
@@ -322,14 +325,14 @@ TrainResult Train(const std::vector<GraphSample>& train, const std::vector<Graph
         int epoch_steps = 0;
         for (const GraphSample* s : order) {
             if (step >= total) break;
-            SampleSubgraph(*s, config, rng, &nodes, &edges);
+            SampleSubgraph(*s, cfg, rng, &nodes, &edges);
             const GraphTensors g =
-                SubgraphTensors(*s, config.network, nodes, edges, &gen, config.point_jitter_m);
+                SubgraphTensors(*s, cfg.network, nodes, edges, &gen, cfg.point_jitter_m);
             const Targets t = MakeTargets(*s, nodes, edges);
             const NetworkOutput out = net->forward(g);
-            const torch::Tensor loss = Loss(out, t, weights, config);
+            const torch::Tensor loss = Loss(out, t, weights, cfg);
             const double lr =
-                config.learning_rate /
+                cfg.learning_rate /
                 std::max(1.0,
                          std::log(static_cast<double>(std::max<std::size_t>(edges.size(), 1))));
             for (auto& group : optimizer.param_groups()) {
@@ -347,7 +350,7 @@ TrainResult Train(const std::vector<GraphSample>& train, const std::vector<Graph
             ++step;
             if (progress) progress(step, total, l);
         }
-        EpochLog log = val.empty() ? EpochLog{} : Validate(result.model, val, config, counts);
+        EpochLog log = val.empty() ? EpochLog{} : Validate(result.model, val, cfg, counts);
         log.epoch = epoch;
         log.steps = step;
         log.train_loss = epoch_steps ? epoch_loss / epoch_steps : 0.0;

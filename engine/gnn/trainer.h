@@ -49,11 +49,13 @@ struct TrainResult {
 };
 
 /// Trains on `train` (labelled graphs) and picks the epoch with the best validation object plus
-/// predicate R@1 on `val` (the last epoch when `val` is empty). Throws std::invalid_argument
-/// when `train` has no labelled node.
+/// predicate R@1 on `val` (the last epoch when `val` is empty). With `init`, training starts from
+/// its weights (its network configuration is used). Throws std::invalid_argument when `train`
+/// has no labelled node.
 TrainResult Train(const std::vector<graph::GraphSample>& train,
                   const std::vector<graph::GraphSample>& val, const TrainConfig& config,
-                  const TrainProgress& progress = {}, const EpochCallback& on_epoch = {});
+                  const TrainProgress& progress = {}, const EpochCallback& on_epoch = {},
+                  const Model* init = nullptr);
 
 /// Validation metrics of `model` on whole graphs: fills val_loss, val_object_r1 and
 /// val_predicate_r1 of the returned log.

@@ -70,6 +70,17 @@ TEST(TrainerTest, WithoutPredicateLossOnlyClassesLearn) {
     EXPECT_GT(v.val_object_r1, 0.9);
 }
 
+TEST(TrainerTest, InitStartsFromTheGivenWeights) {
+    const auto train = ToySet(6, 500);
+    const TrainResult first = Train(train, {}, ToyTraining(200, 5));
+    TrainConfig other = ToyTraining(20, 6);
+    other.network.node_dim = 64;  // ignored: the init model's architecture is used
+    const TrainResult resumed = Train(train, {}, other, {}, {}, &first.model);
+    const TrainResult fresh = Train(train, {}, ToyTraining(20, 6));
+    EXPECT_EQ(resumed.model.config().node_dim, TinyConfig().node_dim);
+    EXPECT_LT(Mean(resumed.step_loss, 0, 10), 0.5 * Mean(fresh.step_loss, 0, 10));
+}
+
 TEST(TrainerTest, RefusesUnlabelledData) {
     graph::GraphSample g = ToyGraph(4, 48, 1);
     g.node_class.assign(g.nodes(), graph::kUnknownClass);
