@@ -174,7 +174,8 @@ int RunTrain(const TrainArgs& args) {
                                  e.epoch, e.steps, e.train_loss, e.val_loss, e.val_object_r1,
                                  e.val_predicate_r1, e.seconds)
                           << std::flush;
-            }));
+            },
+            init ? &*init : nullptr));
     }
     gnn::TrainResult& result = *trained;
     const double seconds =
@@ -191,7 +192,7 @@ int RunTrain(const TrainArgs& args) {
                          {"config", json::parse(gnn::TrainConfigToJson(config))},
                          {"pipeline", json::parse(pipeline::PipelineParamsToJson(params))},
                          {"data", args.data},
-          {"init", init ? json(init->id()) : json(nullptr)},
+                         {"init", init ? json(init->id()) : json(nullptr)},
                          {"train_scenes", train.scenes.size()},
                          {"val_scenes", val.scenes.size()},
                          {"train_scene_seeds", seeds_train},

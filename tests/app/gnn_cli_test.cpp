@@ -91,6 +91,18 @@ TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
                     " --config " + (dir / "tiny.json").string() + " --max-steps 10");
     ASSERT_EQ(again.status, 0) << again.out;
     EXPECT_NE(again.out.find("train: 2 scenes (2 from the cache)"), std::string::npos) << again.out;
+
+    // --init continues from the trained weights: its first epoch starts where the first run ended.
+    const Result resumed =
+        RunSgfusion("train --data " + (dir / "train").string() + " --val " +
+                    (dir / "val").string() + " --out " + (dir / "models" / "resumed").string() +
+                    " --init " + model.string() + " --epochs 1");
+    ASSERT_EQ(resumed.status, 0) << resumed.out;
+    const auto resumed_csv = ReadCsv((dir / "models" / "resumed").string() + ".train.csv");
+    ASSERT_EQ(resumed_csv.size(), 2u);
+    EXPECT_LT(std::stod(resumed_csv[1][2]), 0.8 * first) << resumed.out;
+    EXPECT_EQ(ReadJson((dir / "models" / "resumed").string() + ".json").at("training").at("init"),
+              meta.at("id"));
     fs::remove_all(dir);
 }
 

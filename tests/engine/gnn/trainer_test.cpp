@@ -79,6 +79,13 @@ TEST(TrainerTest, InitStartsFromTheGivenWeights) {
     const TrainResult fresh = Train(train, {}, ToyTraining(20, 6));
     EXPECT_EQ(resumed.model.config().node_dim, TinyConfig().node_dim);
     EXPECT_LT(Mean(resumed.step_loss, 0, 10), 0.5 * Mean(fresh.step_loss, 0, 10));
+
+    // The same from a model file (the way `sgfusion train --init` starts).
+    const std::string path = ::testing::TempDir() + "/sgf-trainer-init";
+    first.model.Save(path, "{}");
+    const Model loaded = Model::Load(path);
+    const TrainResult from_file = Train(train, {}, other, {}, {}, &loaded);
+    EXPECT_LT(Mean(from_file.step_loss, 0, 10), 0.5 * Mean(fresh.step_loss, 0, 10));
 }
 
 TEST(TrainerTest, RefusesUnlabelledData) {
