@@ -13,8 +13,11 @@ mkdir -p "$MODELS"
 "$SGF" synth --out "$DATA/test" --scenes 30 --seed 3000 --frames 300
 
 # The shipped model (compact, fat attention).
-[ -f assets/models/sgfusion.pt ] ||
+if [ ! -f assets/models/sgfusion.pt ]; then
     "$SGF" train --data "$DATA/train" --out assets/models/sgfusion --epochs 25 --seed 1
+    "$SGF" train --data "$DATA/train" --init assets/models/sgfusion --out assets/models/sgfusion \
+        --epochs 20 --seed 2
+fi
 "$SGF" eval --data "$DATA/test" --model assets/models/sgfusion --json "$MODELS/eval-fat.json"
 "$SGF" eval --data "$DATA/test" --model assets/models/sgfusion --edge-keep 0.5 \
     --json "$MODELS/eval-fat-half.json"

@@ -106,8 +106,9 @@ TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
     fs::remove_all(dir);
 }
 
-// Bounds for the shipped model on this set, below the figures measured when it was trained:
-// object R@1 0.750, predicate R@1 0.857, relationship R@1 0.635, mIoU 0.478, PQ 51.2.
+// Bounds for the shipped model on this set, below the figures measured for it
+// (sgf-compact-fat-s2-2744): object R@1 0.750, predicate R@1 0.841, relationship R@1 0.651,
+// mIoU 0.434, PQ 43.9. (The stage-1 model scored 0.750 / 0.857 / 0.635 / 0.478 / 51.2.)
 constexpr double kMinObjectR1 = 0.6;
 constexpr double kMinPredicateR1 = 0.7;
 constexpr double kMinMiou = 0.35;
