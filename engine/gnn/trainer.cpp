@@ -302,17 +302,15 @@ TrainResult Train(const std::vector<GraphSample>& train, const std::vector<Graph
     net->train();
     const LabelCounts counts = CountLabels(train);
     const LossWeights weights = MakeWeights(counts);
-    torch::optim::AdamW optimizer(net->parameters(),
-                                  torch::optim::AdamWOptions(cfg.learning_rate)
-                                      .amsgrad(true)
-                                      .weight_decay(cfg.weight_decay));
+    torch::optim::AdamW optimizer(
+        net->parameters(),
+        torch::optim::AdamWOptions(cfg.learning_rate).amsgrad(true).weight_decay(cfg.weight_decay));
     std::mt19937_64 rng(cfg.seed);
     torch::Generator gen = at::make_generator<at::CPUGeneratorImpl>(cfg.seed + 1);
 
     const int per_epoch = static_cast<int>(usable.size());
     int total = cfg.epochs * per_epoch;
-    if (cfg.max_steps > 0)
-        total = std::min(total > 0 ? total : cfg.max_steps, cfg.max_steps);
+    if (cfg.max_steps > 0) total = std::min(total > 0 ? total : cfg.max_steps, cfg.max_steps);
     const auto start = std::chrono::steady_clock::now();
     std::string best_state;
     double best_score = -1.0;
