@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# Installs every build, test and run-time dependency of SceneGraphFusion from Debian 12 packages.
-# Idempotent: packages already present are skipped, so a second run does nothing and needs no network.
+# Installs every build, test and run-time dependency of SceneGraphFusion: Debian 12 packages, then
+# the two validators the tests run (Khronos glTF-Validator, Ajv), pinned in
+# scripts/validators/package-lock.json, from npm into the git-ignored scripts/validators/node_modules.
+# Idempotent: what is present is skipped, so a second run does nothing and needs no network.
 set -euo pipefail
+cd "$(dirname "$0")/.."
 
 packages=(
     build-essential cmake ninja-build pkg-config ccache clang-format
@@ -24,7 +27,11 @@ packages=(
     libgraphviz-dev graphviz
     zlib1g-dev libpng-dev libjpeg-dev
     xvfb xauth
+    nodejs                 # runs the validators of the tests (Node 18 or newer)
 )
+# Node builds such as NodeSource's ship npm inside their nodejs package (which conflicts with
+# Debian's npm package): ask for npm only when no npm is on the PATH.
+if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -35,13 +42,23 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
     echo "install-deps: all ${#packages[@]} packages present"
-    exit 0
+else
+    echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+    SUDO=""
+    if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+    export DEBIAN_FRONTEND=noninteractive
+    $SUDO apt-get update -qq
+    $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+    echo "install-deps: packages done"
 fi
 
-echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "install-deps: done"
+# npm ls checks the installed tree against package.json offline; npm ci installs the lock file's
+# exact versions.
+validators=scripts/validators
+if npm ls --prefix "$validators" >/dev/null 2>&1; then
+    echo "install-deps: validators present ($validators/node_modules)"
+else
+    echo "install-deps: installing the validators into $validators/node_modules (npm ci)"
+    npm ci --prefix "$validators" --no-audit --no-fund --loglevel=error
+    echo "install-deps: validators done"
+fi
