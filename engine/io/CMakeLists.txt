@@ -4,6 +4,7 @@ sgf_add_module(io
         frame_files.cpp
         image_io.cpp
         label_set.cpp
+        output_files.cpp
         plot.cpp
         ply.cpp
         text_parse.cpp

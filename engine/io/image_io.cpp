@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <thread>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -160,6 +163,16 @@ std::string ReadTextFile(const std::string& path, std::optional<long long> frame
     return std::string(bytes.begin(), bytes.end());
 }
 
+namespace {
+
+// Tests only (see WriteFileAtomic); 0 when unset or malformed.
+int TestWritePauseMs() {
+    const char* value = std::getenv("SGF_TEST_WRITE_PAUSE_MS");
+    return value ? std::max(0, std::atoi(value)) : 0;
+}
+
+}  // namespace
+
 void WriteFileAtomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
     std::string tmp = path + ".tmp-XXXXXX";
     const int fd = ::mkstemp(tmp.data());
@@ -172,14 +185,22 @@ void WriteFileAtomic(const std::string& path, const std::vector<std::uint8_t>& b
         ::unlink(tmp.c_str());
         throw OutputError(path, reason);
     };
+    // The kill tests (tests/app/export_kill_test.cpp) need a write that is reliably in progress:
+    // with SGF_TEST_WRITE_PAUSE_MS set, the first half is written, then the writer sleeps.
+    const int pause_ms = TestWritePauseMs();
+    const std::size_t pause_at = pause_ms > 0 ? bytes.size() / 2 : bytes.size() + 1;
     std::size_t done = 0;
     while (done < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        const std::size_t until = done < pause_at ? std::min(pause_at, bytes.size()) : bytes.size();
+        const ssize_t n = ::write(fd, bytes.data() + done, until - done);
         if (n < 0) {
             if (errno == EINTR) continue;
             fail("write failed");
         }
         done += static_cast<std::size_t>(n);
+        if (done == pause_at) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
+        }
     }
     if (::fsync(fd) != 0) fail("fsync failed");
     // mkstemp creates 0600; outputs get the usual rw-r--r-- (reading the umask is not

@@ -1,7 +1,5 @@
 #include "engine/pipeline/run_outputs.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <bit>
 #include <filesystem>
@@ -11,7 +9,7 @@
 
 #include "engine/core/error.h"
 #include "engine/graph/instances.h"
-#include "engine/io/image_io.h"
+#include "engine/io/output_files.h"
 
 namespace sgf::pipeline {
 
@@ -213,41 +211,9 @@ std::string ScanIdFromPath(const std::string& path) {
 }
 
 void WriteFilesAtomic(const std::vector<std::pair<std::string, std::vector<std::uint8_t>>>& files) {
-    const std::string suffix = ".partial-" + std::to_string(::getpid());
-    std::vector<std::string> staged;
-    const auto discard = [&staged] {
-        std::error_code ec;
-        for (const std::string& s : staged) fs::remove(s, ec);
-    };
-    try {
-        for (const auto& [path, bytes] : files) {
-            io::WriteFileAtomic(path + suffix, bytes);
-            staged.push_back(path + suffix);
-        }
-    } catch (...) {
-        discard();
-        throw;
-    }
-    for (std::size_t k = 0; k < files.size(); ++k) {
-        std::error_code ec;
-        fs::rename(staged[k], files[k].first, ec);
-        if (ec) {
-            discard();
-            throw OutputError(files[k].first, ec.message());
-        }
-    }
+    io::WriteFilesAtomic(files);
 }
 
-void PrepareOutputDir(const std::string& dir) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir)) {
-        throw OutputError(dir, ec ? ec.message() : std::string("not a folder"));
-    }
-    const std::string probe =
-        (fs::path(dir) / (".sgf-probe-" + std::to_string(::getpid()))).string();
-    io::WriteFileAtomic(probe, std::string());
-    fs::remove(probe, ec);
-}
+void PrepareOutputDir(const std::string& dir) { io::PrepareOutputDir(dir); }
 
 }  // namespace sgf::pipeline

@@ -53,11 +53,12 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
 /// The scan id of a sequence path: its last component without a trailing slash or extension.
 std::string ScanIdFromPath(const std::string& path);
 
-/// Writes every (path, bytes) pair or none: all go to temporary names in their folders first and
-/// are renamed into place only when all were written. Throws OutputError naming the file.
+/// Writes every (path, bytes) pair or none (io::WriteFilesAtomic). Throws OutputError naming the
+/// file.
 void WriteFilesAtomic(const std::vector<std::pair<std::string, std::vector<std::uint8_t>>>& files);
 
-/// Creates `dir` (and parents) and checks that a file can be created in it. Throws OutputError.
+/// Creates `dir` (and parents) and checks that a file can be created in it (io::PrepareOutputDir).
+/// Throws OutputError.
 void PrepareOutputDir(const std::string& dir);
 
 }  // namespace sgf::pipeline
