@@ -36,6 +36,8 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(GRAPHVIZ REQUIRED IMPORTED_TARGET libgvc libcgraph)
+find_package(TinyGLTF 2.7 REQUIRED)
 find_program(SGF_GLAD glad REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
@@ -51,6 +53,12 @@ target_include_directories(sgf_torch SYSTEM INTERFACE ${SGF_TORCH_INCLUDE} ${SGF
 target_link_libraries(sgf_torch INTERFACE ${SGF_TORCH_LIB} ${SGF_TORCH_CPU_LIB} ${SGF_C10_LIB})
 if(SGF_BUILD_TESTS)
     find_package(GTest REQUIRED)
+    # Node runs the validators of the export tests (scripts/validators, installed by
+    # scripts/install-deps.sh); those tests fail with a pointer to the script without it.
+    find_program(SGF_NODE node)
+    if(NOT SGF_NODE)
+        set(SGF_NODE node)
+    endif()
 endif()
 
 # ---------------------------------------------------------------------------------------------

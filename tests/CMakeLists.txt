@@ -11,6 +11,7 @@ file(GLOB_RECURSE SGF_CPU_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/gnn/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/pipeline/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/eval/*_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/engine/export/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
 list(FILTER SGF_CPU_TEST_SOURCES EXCLUDE REGEX "_gl_test\\.cpp$")
 file(GLOB SGF_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
@@ -19,18 +20,20 @@ list(FILTER SGF_TEST_SUPPORT_SOURCES EXCLUDE REGEX "/gl_[^/]*\\.cpp$")
 add_library(sgf_test_support STATIC ${SGF_TEST_SUPPORT_SOURCES})
 target_include_directories(sgf_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgf_test_support PUBLIC sgf_core sgf_io GTest::gtest
-    PRIVATE opencv_core opencv_imgcodecs ZLIB::ZLIB)
+    PRIVATE opencv_core opencv_imgcodecs ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(sgf_test_support PUBLIC
     SGF_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SGF_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
-    SGF_SGFUSION_EXE="$<TARGET_FILE:sgfusion>")
+    SGF_SGFUSION_EXE="$<TARGET_FILE:sgfusion>"
+    SGF_NODE_EXE="${SGF_NODE}")
 sgf_warnings(sgf_test_support)
 
 if(SGF_CPU_TEST_SOURCES)
     add_executable(sgf_tests ${SGF_CPU_TEST_SOURCES})
     target_link_libraries(sgf_tests PRIVATE sgf_test_support sgf_core sgf_io sgf_synth sgf_recon sgf_eval
-        sgf_graph sgf_gnn sgf_pipeline nlohmann_json::nlohmann_json GTest::gtest_main)
+        sgf_graph sgf_gnn sgf_export sgf_pipeline nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
+        GTest::gtest_main)
     sgf_warnings(sgf_tests)
     add_dependencies(sgf_tests sgfusion)
     gtest_discover_tests(sgf_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)

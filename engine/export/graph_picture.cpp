@@ -1,0 +1,253 @@
+#include "engine/export/graph_picture.h"
+
+#include <graphviz/cgraph.h>
+#include <graphviz/gvc.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <set>
+#include <utility>
+
+#include "engine/core/error.h"
+
+namespace sgf::exporter {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Graphviz plumbing: its C API takes char*, reports errors through a global callback and is not
+// thread-safe, so every call happens under one lock.
+// ---------------------------------------------------------------------------------------------
+
+std::mutex& GraphvizMutex() {
+    static std::mutex m;
+    return m;
+}
+
+std::string& GraphvizErrors() {
+    static std::string errors;
+    return errors;
+}
+
+int CollectError(char* message) {
+    GraphvizErrors() += message;
+    return 0;
+}
+
+char* C(const std::string& s) { return const_cast<char*>(s.c_str()); }
+
+void Set(void* object, const std::string& name, const std::string& value) {
+    agsafeset(object, C(name), C(value), C(std::string()));
+}
+
+std::string Hex(Rgb8 c) { return fmt::format("#{:02x}{:02x}{:02x}", c.r, c.g, c.b); }
+
+// Black text on light fills, white on dark ones (relative luminance of sRGB).
+std::string TextColor(Rgb8 c) {
+    const double y = 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+    return y > 140.0 ? "#000000" : "#ffffff";
+}
+
+/// Owns a cgraph graph and its layout.
+class Graph {
+public:
+    Graph(GVC_t* gvc, const std::string& name)
+        : gvc_(gvc), g_(agopen(C(name), Agdirected, nullptr)) {}
+    ~Graph() {
+        if (laid_out_) gvFreeLayout(gvc_, g_);
+        agclose(g_);
+    }
+    Graph(const Graph&) = delete;
+    Graph& operator=(const Graph&) = delete;
+
+    Agraph_t* get() const { return g_; }
+
+    std::string Render(const std::string& format) {
+        char* data = nullptr;
+        unsigned int length = 0;
+        if (gvRenderData(gvc_, g_, C(format), &data, &length) != 0 || !data) {
+            Fail("graph." + format, "rendering failed");
+        }
+        std::string out(data, length);
+        gvFreeRenderData(data);
+        return out;
+    }
+    /// The DOT source (agwrite through a memory stream).
+    std::string Source() {
+        char* data = nullptr;
+        std::size_t length = 0;
+        FILE* stream = open_memstream(&data, &length);
+        if (!stream) Fail("graph.dot", "no memory stream");
+        const int status = agwrite(g_, stream);
+        std::fclose(stream);
+        std::string out(data ? data : "", length);
+        std::free(data);
+        if (status != 0) Fail("graph.dot", "writing DOT failed");
+        return out;
+    }
+    void Layout(const std::string& engine) {
+        if (gvLayout(gvc_, g_, C(engine)) != 0) Fail("graph.svg", "layout failed");
+        laid_out_ = true;
+    }
+    [[noreturn]] static void Fail(const std::string& file, const std::string& what) {
+        std::string errors = GraphvizErrors();
+        while (!errors.empty() && (errors.back() == '\n' || errors.back() == ' '))
+            errors.pop_back();
+        throw OutputError(file, "Graphviz: " + what + (errors.empty() ? "" : ": " + errors));
+    }
+
+private:
+    GVC_t* gvc_;
+    Agraph_t* g_;
+    bool laid_out_ = false;
+};
+
+std::string EdgeLabel(const ResultScene& scene, const EdgeRecord& e) {
+    std::string label;
+    for (int p : e.predicates) {
+        if (!label.empty()) label += "\\n";
+        label += scene.predicate_names[p];
+        if (p < static_cast<int>(e.predicate_probs.size())) {
+            label += fmt::format(" {:.2f}", e.predicate_probs[p]);
+        }
+    }
+    return label;
+}
+
+// Without predictions there is nothing to rank by and the neighbour graph is dense (hundreds of
+// edges, a minute of `dot` layout): nodes are pinned at their centroids instead, projected along
+// the axis in which the centroids spread least, scaled to 12 inches across.
+std::map<int, std::string> SpatialPositions(const ResultScene& scene) {
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+    Eigen::Vector3f hi = -lo;
+    for (const SegmentRecord& s : scene.segments) {
+        lo = lo.cwiseMin(s.centroid_m);
+        hi = hi.cwiseMax(s.centroid_m);
+    }
+    int drop = 0;
+    (hi - lo).minCoeff(&drop);
+    const int a = drop == 0 ? 1 : 0;
+    const int b = drop == 2 ? 1 : 2;
+    const float extent = std::max({hi[a] - lo[a], hi[b] - lo[b], 0.1f});
+    const float kInchesPerMetre = 12.0f / extent;  // neato reads pos in inches
+    std::map<int, std::string> pos;
+    for (const SegmentRecord& s : scene.segments) {
+        pos[s.id] = fmt::format("{:.3f},{:.3f}!", (s.centroid_m[a] - lo[a]) * kInchesPerMetre,
+                                (s.centroid_m[b] - lo[b]) * kInchesPerMetre);
+    }
+    return pos;
+}
+
+/// Builds the graph; returns the Graphviz layout engine to use.
+std::string BuildGraph(const ResultScene& scene, Agraph_t* g) {
+    const bool predicted = scene.HasPredictions();
+    Set(g, "label",
+        fmt::format(
+            "{}: {} segments, {} instances, {} frames{}", scene.scan_id, scene.segments.size(),
+            scene.instances.size(), scene.frames,
+            scene.model.empty() ? std::string(", no predictions") : ", model " + scene.model));
+    Set(g, "labelloc", "t");
+    Set(g, "fontname", "Helvetica");
+    Set(g, "rankdir", "TB");
+    Set(g, "nodesep", "0.3");
+    Set(g, "ranksep", "0.6");
+    Set(g, "size", "30,30");  // inches; only ever shrinks a huge graph (PNG at most 2880 px)
+    if (!predicted) Set(g, "splines", "false");
+    agattr(g, AGNODE, C("shape"), C("circle"));
+    agattr(g, AGNODE, C("style"), C("filled"));
+    agattr(g, AGNODE, C("fontname"), C("Helvetica"));
+    agattr(g, AGNODE, C("fontsize"), C("10"));
+    agattr(g, AGNODE, C("width"), C("0.45"));
+    agattr(g, AGNODE, C("fixedsize"), C("true"));
+    agattr(g, AGNODE, C("penwidth"), C("0.8"));
+    agattr(g, AGEDGE, C("fontname"), C("Helvetica"));
+    agattr(g, AGEDGE, C("fontsize"), C("9"));
+
+    const std::map<int, std::string> pinned =
+        predicted ? std::map<int, std::string>() : SpatialPositions(scene);
+    std::map<int, Agnode_t*> nodes;
+    for (const InstanceRecord& inst : scene.instances) {
+        // Without predictions every instance is one unknown segment: boxes would add nothing.
+        Agraph_t* parent = g;
+        if (predicted) {
+            parent = agsubg(g, C(fmt::format("cluster_instance_{}", inst.id)), 1);
+            Set(parent, "label", fmt::format("{}_{}", inst.class_name, inst.id));
+            Set(parent, "style", "rounded");
+            Set(parent, "color", Hex(scene.ClassColor(inst.class_id)));
+            Set(parent, "penwidth", "1.6");
+            Set(parent, "fontname", "Helvetica");
+            Set(parent, "fontsize", "11");
+        }
+        for (int id : inst.segments) {
+            const SegmentRecord& s = *scene.FindSegment(id);
+            Agnode_t* n = agnode(parent, C(fmt::format("s{}", id)), 1);
+            const Rgb8 fill = scene.ClassColor(s.class_id);
+            Set(n, "label", std::to_string(id));
+            Set(n, "fillcolor", Hex(fill));
+            Set(n, "fontcolor", TextColor(fill));
+            const float p =
+                s.class_id >= 0 && !s.class_probs.empty() ? s.class_probs[s.class_id] : 0.0f;
+            Set(n, "tooltip",
+                fmt::format("segment {}: {}{} ({} surfels)", id, s.class_name,
+                            s.class_probs.empty() ? "" : fmt::format(" {:.2f}", p), s.surfels));
+            if (!predicted) Set(n, "pos", pinned.at(id));
+            nodes[id] = n;
+        }
+    }
+
+    for (const EdgeRecord& e : scene.edges) {
+        const bool same_instance =
+            scene.FindSegment(e.from)->instance == scene.FindSegment(e.to)->instance;
+        if (predicted && e.predicates.empty()) continue;  // "none": no relationship to draw
+        Agedge_t* edge = agedge(g, nodes.at(e.from), nodes.at(e.to), nullptr, 1);
+        if (!predicted) {
+            Set(edge, "dir", "none");
+            Set(edge, "color", "#c8c8c8");
+            Set(edge, "penwidth", "0.6");
+            continue;
+        }
+        if (same_instance) {  // the "same part" edges that made the instance: quiet
+            Set(edge, "style", "dashed");
+            Set(edge, "color", "#909090");
+            Set(edge, "arrowhead", "none");
+            Set(edge, "tooltip", EdgeLabel(scene, e));
+            continue;
+        }
+        Set(edge, "label", EdgeLabel(scene, e));
+        Set(edge, "color", "#404040");
+    }
+    return predicted ? "dot" : "neato";
+}
+
+}  // namespace
+
+GraphPictures DrawGraph(const ResultScene& scene) {
+    std::lock_guard<std::mutex> lock(GraphvizMutex());
+    GraphvizErrors().clear();
+    agseterrf(&CollectError);
+    agseterr(AGERR);  // warnings (font fallbacks and the like) are not failures
+    GVC_t* gvc = gvContext();
+    if (!gvc) Graph::Fail("graph.svg", "no Graphviz context");
+    GraphPictures out;
+    try {
+        Graph graph(gvc, "scene_graph");
+        const std::string engine = BuildGraph(scene, graph.get());
+        out.dot = graph.Source();  // before the layout adds positions
+        graph.Layout(engine);
+        out.svg = graph.Render("svg");
+        const std::string png = graph.Render("png");
+        out.png.assign(png.begin(), png.end());
+    } catch (...) {
+        gvFreeContext(gvc);
+        throw;
+    }
+    gvFreeContext(gvc);
+    return out;
+}
+
+}  // namespace sgf::exporter

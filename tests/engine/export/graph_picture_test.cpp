@@ -1,0 +1,75 @@
+// graph.dot / .svg / .png through Graphviz: instance boxes, predicate labels, colours.
+#include "engine/export/graph_picture.h"
+
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "engine/io/label_set.h"
+#include "tests/support/fixtures.h"
+#include "tests/support/result_fixture.h"
+
+namespace sgf::exporter {
+namespace {
+
+ResultScene Fixture(bool predictions) {
+    test::TempDir dir;
+    test::WriteResultFixture(dir.path(), {.predictions = predictions});
+    return ReadResultDir(dir.path());
+}
+
+int Count(const std::string& text, const std::string& what) {
+    int n = 0;
+    for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+    return n;
+}
+
+// The body of `subgraph NAME { ... }` in DOT text (clusters hold no nested braces here).
+std::string Cluster(const std::string& dot, const std::string& name) {
+    const std::size_t start = dot.find("subgraph " + name + " {");
+    if (start == std::string::npos) return "";
+    return dot.substr(start, dot.find('}', start) - start);
+}
+
+TEST(GraphPictureTest, InstanceBoxesAndPredicateLabels) {
+    const GraphPictures g = DrawGraph(Fixture(true));
+    // One box per instance, the chair's holding both its segments.
+    EXPECT_EQ(Count(g.dot, "subgraph cluster_instance_"), 4);
+    const std::string chair = Cluster(g.dot, "cluster_instance_3");
+    ASSERT_FALSE(chair.empty()) << g.dot;
+    EXPECT_NE(chair.find("chair_3"), std::string::npos);
+    EXPECT_NE(chair.find("s3"), std::string::npos);
+    EXPECT_NE(chair.find("s4"), std::string::npos);
+    EXPECT_EQ(chair.find("s5"), std::string::npos);
+    // Relationships between instances carry predicate and probability; 2 -> 1 predicts none.
+    EXPECT_NE(g.dot.find("s3 -> s1"), std::string::npos);
+    EXPECT_NE(g.dot.find("standing on 0.90"), std::string::npos);
+    EXPECT_NE(g.dot.find("standing on 0.85"), std::string::npos);
+    EXPECT_EQ(g.dot.find("s2 -> s1"), std::string::npos);
+    // The chair's own "same part" edge is drawn quietly (dashed, unlabelled).
+    const std::size_t same = g.dot.find("s4 -> s3");
+    ASSERT_NE(same, std::string::npos);
+    EXPECT_NE(g.dot.substr(same, 200).find("dashed"), std::string::npos);
+    // Segments filled with their class colour (chair: ScanNet 188,189,34).
+    EXPECT_NE(g.dot.find("#bcbd22"), std::string::npos);
+
+    EXPECT_EQ(g.svg.rfind("<?xml", 0), 0u);
+    EXPECT_NE(g.svg.find("</svg>"), std::string::npos);
+    EXPECT_NE(g.svg.find("standing on 0.90"), std::string::npos);
+    ASSERT_GT(g.png.size(), 1000u);
+    EXPECT_EQ(std::string(g.png.begin() + 1, g.png.begin() + 4), "PNG");
+}
+
+TEST(GraphPictureTest, WithoutPredictionsNeighbourEdgesAtCentroids) {
+    const GraphPictures g = DrawGraph(Fixture(false));
+    EXPECT_EQ(Count(g.dot, "cluster"), 0);
+    EXPECT_EQ(Count(g.dot, " -> "), 5);  // every neighbour edge, undirected style
+    EXPECT_EQ(Count(g.dot, "dir=none"), 5);
+    EXPECT_EQ(Count(g.dot, "pos=\""), 5);  // pinned at the centroids
+    EXPECT_NE(g.dot.find("no predictions"), std::string::npos);
+    EXPECT_NE(g.svg.find("</svg>"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sgf::exporter
