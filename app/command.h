@@ -48,6 +48,7 @@ void RegisterBenchCommand(CLI::App& app, CommandRun& run);
 void RegisterSynthCommand(CLI::App& app, CommandRun& run);
 void RegisterEvalCommand(CLI::App& app, CommandRun& run);
 void RegisterTrainCommand(CLI::App& app, CommandRun& run);
+void RegisterExportCommand(CLI::App& app, CommandRun& run);
 
 /// Records the process's command line (main does, before parsing) for metadata files.
 void SetInvocation(int argc, char** argv);

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     sgf::app::RegisterSynthCommand(app, run);
     sgf::app::RegisterEvalCommand(app, run);
     sgf::app::RegisterTrainCommand(app, run);
+    sgf::app::RegisterExportCommand(app, run);
     sgf::app::SetInvocation(argc, argv);
 
     try {

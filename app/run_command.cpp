@@ -12,6 +12,7 @@
 #include "app/command.h"
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
+#include "engine/export/export_set.h"
 #include "engine/gnn/model.h"
 #include "engine/graph/graph_sample.h"
 #include "engine/pipeline/pipeline.h"
@@ -83,6 +84,7 @@ int RunRun(const RunArgs& args) {
         run.timings.size(),
         run.skipped_frames > 0 ? fmt::format(", {} skipped", run.skipped_frames) : "",
         total.median_ms);
+    std::cout << exporter::ExportResult(args.out, args.out).Describe() << "\n";
     return 0;
 }
 
