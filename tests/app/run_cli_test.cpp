@@ -125,9 +125,14 @@ TEST(RunCliTest, NoGnnWritesSegmentsAndGraph) {
     const nlohmann::json timing = nlohmann::json::parse(ReadFile(out / "timing.json"));
     EXPECT_EQ(timing["frames"], 50);
     EXPECT_GT(timing["stages"]["processing"]["median_ms"].get<double>(), 0.0);
+    // The run's own three files and the export set (tests/app/export_cli_test.cpp checks those).
+    const std::vector<std::string> names = {
+        "segments.ply",       "graph.json",       "timing.json", "scene.glb",
+        "graph.dot",          "graph.svg",        "graph.png",   "objects.json",
+        "relationships.json", "predictions.json", "semantic.ply"};
     for (const auto& entry : fs::directory_iterator(out)) {
         const std::string name = entry.path().filename().string();
-        EXPECT_TRUE(name == "segments.ply" || name == "graph.json" || name == "timing.json")
+        EXPECT_NE(std::find(names.begin(), names.end(), name), names.end())
             << "stray file " << name;
     }
 }
