@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -90,6 +91,10 @@ public:
         if (status != 0) Fail("graph.dot", "writing DOT failed");
         return out;
     }
+    void FreeLayout() {
+        if (laid_out_) gvFreeLayout(gvc_, g_);
+        laid_out_ = false;
+    }
     void Layout(const std::string& engine) {
         if (gvLayout(gvc_, g_, C(engine)) != 0) Fail("graph.svg", "layout failed");
         laid_out_ = true;
@@ -107,9 +112,11 @@ private:
     bool laid_out_ = false;
 };
 
-std::string EdgeLabel(const ResultScene& scene, const EdgeRecord& e) {
+// Predicates with probabilities, one per line; `skip` (-1: none) left out.
+std::string EdgeLabel(const ResultScene& scene, const EdgeRecord& e, int skip = -1) {
     std::string label;
     for (int p : e.predicates) {
+        if (p == skip) continue;
         if (!label.empty()) label += "\\n";
         label += scene.predicate_names[p];
         if (p < static_cast<int>(e.predicate_probs.size())) {
@@ -117,6 +124,13 @@ std::string EdgeLabel(const ResultScene& scene, const EdgeRecord& e) {
         }
     }
     return label;
+}
+
+int SamePartId(const ResultScene& scene) {
+    const auto it =
+        std::find(scene.predicate_names.begin(), scene.predicate_names.end(), "same part");
+    return it == scene.predicate_names.end() ? -1
+                                             : static_cast<int>(it - scene.predicate_names.begin());
 }
 
 // Without predictions there is nothing to rank by and the neighbour graph is dense (hundreds of
@@ -170,6 +184,8 @@ std::string BuildGraph(const ResultScene& scene, Agraph_t* g) {
 
     const std::map<int, std::string> pinned =
         predicted ? std::map<int, std::string>() : SpatialPositions(scene);
+    int max_surfels = 1;
+    for (const SegmentRecord& s : scene.segments) max_surfels = std::max(max_surfels, s.surfels);
     std::map<int, Agnode_t*> nodes;
     for (const InstanceRecord& inst : scene.instances) {
         // Without predictions every instance is one unknown segment: boxes would add nothing.
@@ -195,7 +211,14 @@ std::string BuildGraph(const ResultScene& scene, Agraph_t* g) {
             Set(n, "tooltip",
                 fmt::format("segment {}: {}{} ({} surfels)", id, s.class_name,
                             s.class_probs.empty() ? "" : fmt::format(" {:.2f}", p), s.surfels));
-            if (!predicted) Set(n, "pos", pinned.at(id));
+            if (!predicted) {
+                // Area by surfel count, so the big structures stand out of the crowd.
+                const double w = 0.12 + 0.5 * std::sqrt(static_cast<double>(s.surfels) /
+                                                        std::max(1, max_surfels));
+                Set(n, "pos", pinned.at(id));
+                Set(n, "width", fmt::format("{:.2f}", w));
+                Set(n, "fontsize", fmt::format("{:.0f}", std::clamp(w * 22.0, 5.0, 12.0)));
+            }
             nodes[id] = n;
         }
     }
@@ -207,15 +230,20 @@ std::string BuildGraph(const ResultScene& scene, Agraph_t* g) {
         Agedge_t* edge = agedge(g, nodes.at(e.from), nodes.at(e.to), nullptr, 1);
         if (!predicted) {
             Set(edge, "dir", "none");
-            Set(edge, "color", "#c8c8c8");
-            Set(edge, "penwidth", "0.6");
+            Set(edge, "color", "#d4d4d4");
+            Set(edge, "penwidth", "0.4");
             continue;
         }
-        if (same_instance) {  // the "same part" edges that made the instance: quiet
+        if (same_instance) {  // the "same part" links that made the instance: quiet
+            const std::string rest = EdgeLabel(scene, e, SamePartId(scene));
             Set(edge, "style", "dashed");
             Set(edge, "color", "#909090");
-            Set(edge, "arrowhead", "none");
             Set(edge, "tooltip", EdgeLabel(scene, e));
+            if (rest.empty()) {
+                Set(edge, "arrowhead", "none");
+            } else {
+                Set(edge, "label", rest);
+            }
             continue;
         }
         Set(edge, "label", EdgeLabel(scene, e));
@@ -240,6 +268,11 @@ GraphPictures DrawGraph(const ResultScene& scene) {
         out.dot = graph.Source();  // before the layout adds positions
         graph.Layout(engine);
         out.svg = graph.Render("svg");
+        // The bitmap at 144 dpi for sharp text; Graphviz reads dpi at layout time and it would
+        // scale the SVG too, so the PNG gets a layout of its own.
+        graph.FreeLayout();
+        Set(graph.get(), "dpi", "144");
+        graph.Layout(engine);
         const std::string png = graph.Render("png");
         out.png.assign(png.begin(), png.end());
     } catch (...) {
