@@ -71,5 +71,55 @@ TEST(GraphPictureTest, WithoutPredictionsNeighbourEdgesAtCentroids) {
     EXPECT_NE(g.svg.find("</svg>"), std::string::npos);
 }
 
+// Labelled edges across many instance boxes: Graphviz 2.43's default ranking crashes (double free
+// in gvFreeLayout) on graphs like this one; the layout must not.
+TEST(GraphPictureTest, DenseGraphOfManyInstancesLaysOut) {
+    ResultScene scene;
+    scene.scan_id = "dense";
+    scene.model = "test";
+    for (std::string_view n : io::kClassNames) scene.class_names.emplace_back(n);
+    for (std::string_view n : io::kPredicateNames) scene.predicate_names.emplace_back(n);
+    constexpr int kSegments = 48;
+    for (int id = 1; id <= kSegments; ++id) {
+        SegmentRecord s;
+        s.id = id;
+        s.surfels = 100;
+        s.class_id = (id / 3) % io::kNumClasses;
+        s.class_name = scene.class_names[s.class_id];
+        s.class_probs.assign(io::kNumClasses, 0.01f);
+        s.class_probs[s.class_id] = 0.81f;
+        s.instance = (id - 1) / 3 * 3 + 1;  // boxes of three
+        scene.segments.push_back(s);
+    }
+    for (int first = 1; first <= kSegments; first += 3) {
+        InstanceRecord inst;
+        inst.id = first;
+        inst.class_id = scene.segments[first - 1].class_id;
+        inst.class_name = scene.class_names[inst.class_id];
+        inst.segments = {first, first + 1, first + 2};
+        scene.instances.push_back(inst);
+    }
+    std::uint32_t lcg = 7;
+    const auto next = [&lcg](int n) {
+        lcg = lcg * 1664525u + 1013904223u;
+        return static_cast<int>((lcg >> 8) % static_cast<std::uint32_t>(n));
+    };
+    for (int k = 0; k < 140; ++k) {
+        EdgeRecord e;
+        e.from = 1 + next(kSegments);
+        e.to = 1 + next(kSegments);
+        if (e.from == e.to) continue;
+        e.predicate_probs.assign(io::kNumPredicates, 0.05f);
+        const int p = next(io::kNumPredicates - 1);
+        e.predicate_probs[p] = 0.9f;
+        e.predicates = {p};
+        scene.edges.push_back(e);
+    }
+    const GraphPictures g = DrawGraph(scene);
+    EXPECT_EQ(Count(g.dot, "subgraph cluster_instance_"), kSegments / 3);
+    EXPECT_NE(g.svg.find("</svg>"), std::string::npos);
+    EXPECT_GT(g.png.size(), 1000u);
+}
+
 }  // namespace
 }  // namespace sgf::exporter
