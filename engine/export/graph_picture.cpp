@@ -188,9 +188,10 @@ std::string BuildGraph(const ResultScene& scene, Agraph_t* g) {
     for (const SegmentRecord& s : scene.segments) max_surfels = std::max(max_surfels, s.surfels);
     std::map<int, Agnode_t*> nodes;
     for (const InstanceRecord& inst : scene.instances) {
-        // Without predictions every instance is one unknown segment: boxes would add nothing.
+        // An instance of unknown class is one segment the network did not see (or none ran):
+        // a box would add nothing.
         Agraph_t* parent = g;
-        if (predicted) {
+        if (predicted && inst.class_id >= 0) {
             parent = agsubg(g, C(fmt::format("cluster_instance_{}", inst.id)), 1);
             Set(parent, "label", fmt::format("{}_{}", inst.class_name, inst.id));
             Set(parent, "style", "rounded");

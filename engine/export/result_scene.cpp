@@ -151,7 +151,7 @@ EdgeRecord ParseEdge(const Reader& r, const json& e, const std::string& where,
         }
     } else {
         for (std::size_t k = 0; k < edge.predicate_probs.size(); ++k) {
-            if (edge.predicate_probs[k] > kPredicateThreshold) {
+            if (edge.predicate_probs[k] >= scene.predicate_threshold) {
                 edge.predicates.push_back(static_cast<int>(k));
             }
         }
@@ -395,6 +395,9 @@ ResultScene ParseResult(const std::string& graph_json, const std::string& graph_
     scene.source = scene.scan_id;
     if (const json* s = r.Optional(graph, "source")) scene.source = r.String(*s, "source");
     if (const json* m = r.Optional(graph, "model")) scene.model = r.String(*m, "model");
+    if (const json* t = r.Optional(graph, "predicate_threshold")) {
+        scene.predicate_threshold = r.Number(*t, "predicate_threshold");
+    }
     for (std::string_view n : io::kClassNames) scene.class_names.emplace_back(n);
     for (std::string_view n : io::kPredicateNames) scene.predicate_names.emplace_back(n);
     if (const json* labels = r.Optional(graph, "labels")) {

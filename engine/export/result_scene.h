@@ -21,8 +21,8 @@ namespace sgf::exporter {
 inline constexpr std::string_view kUnknownClass = "unknown";
 /// Display colour of kUnknownClass (grey).
 inline constexpr Rgb8 kUnknownColor{160, 160, 160};
-/// A predicate counts as predicted when its probability exceeds this, where graph.json has
-/// probabilities but no `predicates` list.
+/// A predicate counts as predicted when its probability reaches this, where graph.json has
+/// probabilities but no `predicates` list nor `predicate_threshold`.
 inline constexpr float kPredicateThreshold = 0.5f;
 
 /// The stable surfels of segments.ply, one entry per vertex.
@@ -81,6 +81,7 @@ struct ResultScene {
     std::string source;  ///< the source sequence (graph.json `source`, else the scan id)
     std::string model;   ///< id of the model that predicted, empty: none ran
     int frames = 0;      ///< frames processed
+    float predicate_threshold = kPredicateThreshold;  ///< graph.json `predicate_threshold`
     std::vector<std::string> class_names;      ///< graph.json `labels`, else the built-in set
     std::vector<std::string> predicate_names;  ///< graph.json `labels`, else the built-in set
     std::vector<SegmentRecord> segments;       ///< ascending id

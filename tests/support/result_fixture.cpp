@@ -203,6 +203,7 @@ void WriteResultFixture(const std::string& dir, const ResultFixtureOptions& opti
         {"segments", segments},     {"edges", edges}};
     if (options.predictions) {
         graph["model"] = kFixtureModel;
+        graph["predicate_threshold"] = 0.5;
         graph["labels"] = {{"classes", kClasses}, {"predicates", kPredicates}};
         graph["instances"] =
             json::array({{{"id", 1}, {"class", "floor"}, {"segments", json::array({1})}},
