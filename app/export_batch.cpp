@@ -1,6 +1,7 @@
 // The batch mode of `sgfusion export`: scans of a list file, round-robin sharded, run by J worker
-// threads (each scan is one synchronous Pipeline, as in `sgfusion run`), each written to its own
-// subfolder and marked finished last, so a re-run skips what is done.
+// threads (each scan is one synchronous Pipeline and, unless --no-gnn, one prediction of the
+// network, as in `sgfusion run`), each written to its own subfolder and marked finished last, so
+// a re-run skips what is done.
 #include "app/export_batch.h"
 
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -19,6 +21,8 @@
 
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
+#include "engine/gnn/model.h"
+#include "engine/graph/graph_sample.h"
 #include "engine/io/image_io.h"
 #include "engine/io/output_files.h"
 #include "engine/pipeline/pipeline.h"
@@ -79,9 +83,27 @@ std::optional<ScanRow> ReadMarker(const fs::path& dir, const ScanEntry& scan) {
     }
 }
 
-// The work of `sgfusion run` on one scan, then the export of its folder, then the marker.
+/// The network shared by the worker threads (nullptr: --no-gnn). Predict runs one at a time:
+/// it is a short step after each scan's reconstruction, and LibTorch modules are not
+/// documented as safe to call from several threads at once.
+struct Predictor {
+    const gnn::Model* model = nullptr;
+
+    std::optional<pipeline::GraphPredictions> Predict(const pipeline::Pipeline& pipe) const {
+        if (!model) return std::nullopt;
+        const graph::GraphSample sample =
+            graph::BuildGraphSample(pipe.map(), pipe.graph(), model->config().points, 7);
+        static std::mutex mutex;
+        std::lock_guard<std::mutex> lock(mutex);
+        return pipeline::MakeGraphPredictions(sample, model->Predict(sample), model->id());
+    }
+};
+
+// The work of `sgfusion run` on one scan (the network predicts once on the final graph, as
+// there), then the export of its folder, then the marker.
 ScanRow ProcessScan(const ScanEntry& scan, const BatchArgs& args,
-                    const pipeline::PipelineParams& params, bool show_progress) {
+                    const pipeline::PipelineParams& params, const Predictor& predictor,
+                    bool show_progress) {
     const auto start = std::chrono::steady_clock::now();
     const fs::path dir = fs::path(args.out) / scan.scan_id;
     auto source = io::OpenFrameSource(scan.path, args.source);
@@ -96,10 +118,12 @@ ScanRow ProcessScan(const ScanEntry& scan, const BatchArgs& args,
         });
     }
     if (run.timings.size() == 0) throw InputError(scan.path, std::nullopt, "no readable frames");
+    const std::optional<pipeline::GraphPredictions> predictions = predictor.Predict(pipe);
     io::WriteFilesAtomic({
         {(dir / "segments.ply").string(), pipeline::SegmentsPly(pipe.map())},
         {(dir / "graph.json").string(),
-         io::TextBytes(pipeline::GraphJson(pipe.graph(), params, scan.scan_id, pipe.frames()))},
+         io::TextBytes(pipeline::GraphJson(pipe.graph(), params, scan.scan_id, pipe.frames(), 1,
+                                           predictions ? &*predictions : nullptr))},
         {(dir / "timing.json").string(), io::TextBytes(run.timings.ToJson())},
     });
     const exporter::ExportSummary summary =
@@ -128,9 +152,10 @@ ScanRow FailedRow(const ScanEntry& scan, const std::string& error, ExitCode code
 }
 
 ScanRow ProcessScanCaught(const ScanEntry& scan, const BatchArgs& args,
-                          const pipeline::PipelineParams& params, bool show_progress) {
+                          const pipeline::PipelineParams& params, const Predictor& predictor,
+                          bool show_progress) {
     try {
-        return ProcessScan(scan, args, params, show_progress);
+        return ProcessScan(scan, args, params, predictor, show_progress);
     } catch (const InputError& e) {
         return FailedRow(scan, e.what(), ExitCode::kBadInput);
     } catch (const OutputError& e) {
@@ -220,14 +245,7 @@ void ParseShard(const std::string& text, int* index, int* count) {
 }
 
 int RunExportBatch(const BatchArgs& args) {
-    if (!args.model.empty()) {
-        throw UsageError(
-            "--model: the network is not available yet; batch export runs without predictions "
-            "(leave --model out)");
-    }
-    PipelineOptions pipeline_options = args.pipeline;
-    pipeline_options.no_gnn = true;  // the only mode until the network lands
-    const pipeline::PipelineParams params = MakePipelineParams(pipeline_options);
+    const pipeline::PipelineParams params = MakePipelineParams(args.pipeline);
     int shard_index = 0, shard_count = 1;
     ParseShard(args.shard, &shard_index, &shard_count);
     if (args.jobs < 1) throw UsageError("--jobs must be at least 1");
@@ -235,6 +253,14 @@ int RunExportBatch(const BatchArgs& args) {
     const std::vector<ScanEntry> all = ReadScanList(args.list);
     const std::vector<ScanEntry> scans = ShardOf(all, shard_index, shard_count);
     io::PrepareOutputDir(args.out);
+    // As in `sgfusion run`: the model is loaded before any work, so a missing or broken one is
+    // one error, not a batch of empty graphs.
+    std::optional<gnn::Model> model;
+    if (!args.pipeline.no_gnn) {
+        model.emplace(gnn::Model::Load(args.model.empty() ? DefaultModelPath() : args.model));
+        gnn::Model::SetThreads(1);
+    }
+    const Predictor predictor{model ? &*model : nullptr};
 
     std::vector<ScanRow> rows(scans.size());
     std::vector<std::size_t> todo;
@@ -259,7 +285,7 @@ int RunExportBatch(const BatchArgs& args) {
     const auto worker = [&] {
         for (std::size_t t = next++; t < todo.size(); t = next++) {
             const std::size_t k = todo[t];
-            rows[k] = ProcessScanCaught(scans[k], args, params, show_progress);
+            rows[k] = ProcessScanCaught(scans[k], args, params, predictor, show_progress);
             const ScanRow& r = rows[k];
             std::lock_guard<std::mutex> lock(print_mutex);
             const std::size_t n = ++finished;

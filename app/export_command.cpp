@@ -1,7 +1,7 @@
 // `sgfusion export`: the labelled glTF and the scene-graph files of a result folder, or the whole
 // pipeline plus export for a list of sequences (formats in docs/FORMATS.md).
 //   export RESULT_DIR [--glb FILE] [--out DIR] [--surfels-as-discs]
-//   export --list FILE --out DIR [--shard I/N] [--jobs J] [--surfels-as-discs] [source options]
+//   export --list FILE --out DIR [--shard I/N] [--jobs J] [--model M | --no-gnn] [source options]
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -30,7 +30,7 @@ int RunExport(const ExportArgs& args, const CLI::App& cmd) {
         if (b.out.empty()) throw UsageError("--list needs --out DIR");
         return RunExportBatch(b);
     }
-    for (const char* batch_only : {"--shard", "--jobs", "--model"}) {
+    for (const char* batch_only : {"--shard", "--jobs", "--model", "--no-gnn", "--working-level"}) {
         if (cmd.count(batch_only) > 0) {
             throw UsageError(std::string(batch_only) + " is for --list batches");
         }
@@ -75,9 +75,11 @@ void RegisterExportCommand(CLI::App& app, CommandRun& run) {
                     "batch: shard I of N (0 <= I < N), round-robin over the listed scans");
     cmd->add_option("--jobs", args->batch.jobs, "batch: scans run in parallel")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--model", args->batch.model, "batch: network weights (not available yet)");
-    AddPipelineOptions(*cmd, args->batch.pipeline,
-                       "batch: reconstruction and graph only (the only mode so far)");
+    CLI::Option* no_gnn = AddPipelineOptions(
+        *cmd, args->batch.pipeline, "batch: reconstruction and graph only (no predictions)");
+    cmd->add_option("--model", args->batch.model,
+                    "batch: model (X.pt or X.json; default: the shipped one)")
+        ->excludes(no_gnn);
     AddSourceOptions(*cmd, args->batch.source);
     cmd->callback([args, cmd, &run] { run = [args, cmd] { return RunExport(*args, *cmd); }; });
 }

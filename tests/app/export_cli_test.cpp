@@ -158,7 +158,8 @@ TEST(ExportCliStatusTest, UsageBadInputAndOutputErrors) {
         {"--list " + (dir / "list.txt").string(), 2},  // no --out
         {"--list x.txt --out y --shard 3/2", 2},
         {"--list x.txt --out y --shard one", 2},
-        {"--list x.txt --out y --model m.pt", 2},
+        {"--list x.txt --out y --model m.pt --no-gnn", 2},
+        {(dir / "result").string() + " --no-gnn", 2},
         {(dir / "missing").string(), 3},
         {"--list " + (dir / "missing.txt").string() + " --out " + (dir / "o").string(), 3},
         {(dir / "result").string() + " --out " + (dir / "a-file" / "sub").string(), 4},
@@ -211,7 +212,7 @@ TEST(ExportBatchTest, FailuresAreReportedAndFinishedScansSkippedOnRerun) {
                                      << (dir / "missing").string() << "\n"
                                      << "  " << (dir / "b").string() << "  \n";
     const std::string args = "export --list " + (dir / "scans.txt").string() + " --out " +
-                             (dir / "out").string() + " --jobs 2 --last 9";
+                             (dir / "out").string() + " --jobs 2 --last 9 --no-gnn";
     const Result first = RunSgfusion(args);
     EXPECT_EQ(first.status, 3) << first.out;  // the missing scan's status
     EXPECT_NE(first.out.find("scan failed"), std::string::npos) << first.out;
@@ -247,7 +248,7 @@ TEST(ExportBatchTest, FailuresAreReportedAndFinishedScansSkippedOnRerun) {
     // Without the bad line the batch succeeds.
     std::ofstream(dir / "good.txt") << (dir / "a").string() << "\n" << (dir / "b").string() << "\n";
     const Result good = RunSgfusion("export --list " + (dir / "good.txt").string() + " --out " +
-                                    (dir / "out").string());
+                                    (dir / "out").string() + " --no-gnn");
     EXPECT_EQ(good.status, 0) << good.out;
 }
 
@@ -267,7 +268,7 @@ TEST(ExportBatchTest, ShardsAreADisjointRoundRobinCover) {
     for (int i = 0; i < 3; ++i) {
         const Result r =
             RunSgfusion("export --list " + (dir / "scans.txt").string() + " --out " +
-                        (dir / "out").string() + " --shard " + std::to_string(i) + "/3");
+                        (dir / "out").string() + " --no-gnn --shard " + std::to_string(i) + "/3");
         EXPECT_EQ(r.status, 3) << r.out;  // every listed path is missing: fast failures
         const fs::path csv = dir / "out" / ("summary-" + std::to_string(i) + "-of-3.csv");
         for (const CsvRow& row : ReadSummary(csv)) {
@@ -283,9 +284,17 @@ TEST(ExportBatchTest, RepeatedScanIdsAreRefused) {
     const fs::path dir = TempDir("dupes");
     std::ofstream(dir / "scans.txt") << "/x/scene0001/\n/y/scene0001\n";
     const Result r = RunSgfusion("export --list " + (dir / "scans.txt").string() + " --out " +
-                                 (dir / "out").string());
+                                 (dir / "out").string() + " --no-gnn");
     EXPECT_EQ(r.status, 3) << r.out;
     EXPECT_NE(r.out.find("line 2: scan id 'scene0001' repeats line 1"), std::string::npos) << r.out;
+    // A missing model is one error before any scan runs.
+    std::ofstream(dir / "one.txt") << sgf::testing::kRealSample << "\n";
+    const Result model =
+        RunSgfusion("export --list " + (dir / "one.txt").string() + " --out " +
+                    (dir / "out2").string() + " --model " + (dir / "none.pt").string());
+    EXPECT_EQ(model.status, 3) << model.out;
+    EXPECT_EQ(CountLines(model.out), 1) << model.out;
+    EXPECT_FALSE(fs::exists(dir / "out2" / "7scenes-redkitchen-50"));
 }
 
 }  // namespace
