@@ -1,6 +1,8 @@
 // End-to-end tests of `sgfusion export` and of the export set `sgfusion run` writes: the Khronos
 // glTF-Validator on every glb variant, exit statuses, and the batch mode (skip on re-run,
 // failures reported, shards a disjoint cover).
+#include <unistd.h>
+
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -59,11 +61,14 @@ tinygltf::Model LoadGlb(const fs::path& path) {
 class ExportCliTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        run_dir_ = new fs::path(TempDir("suite") / "run");
+        // ctest runs each test in a process of its own, several at once: one folder each.
+        run_dir_ = new fs::path(TempDir("suite-" + std::to_string(::getpid())) / "run");
         run_ = new Result(
             RunSgfusion("run " + kSample + " --out " + run_dir_->string() + " --no-gnn"));
     }
     static void TearDownTestSuite() {
+        std::error_code ec;
+        fs::remove_all(run_dir_->parent_path(), ec);
         delete run_dir_;
         delete run_;
     }

@@ -1,6 +1,8 @@
 // Export of real predictions: a tiny model trained for a few steps (its quality is irrelevant,
 // its output format is the point) predicts on the kitchen sample through `sgfusion run` and the
 // batch; graph.json must match the schema and every glb must pass the Khronos validator.
+#include <unistd.h>
+
 #include <tiny_gltf.h>
 
 #include <filesystem>
@@ -34,7 +36,9 @@ std::string ReadFile(const fs::path& path) {
 class ExportModelTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        dir_ = new fs::path(sgf::testing::FreshTempDir("export-model", "suite"));
+        // ctest runs each test in a process of its own, several at once: one folder each.
+        dir_ = new fs::path(
+            sgf::testing::FreshTempDir("export-model", "suite-" + std::to_string(::getpid())));
         const Result synth = RunSgfusion("synth --out " + (*dir_ / "data").string() +
                                          " --scenes 1 --seed 3 --frames 60");
         std::ofstream(*dir_ / "tiny.json")
@@ -47,6 +51,8 @@ protected:
             new std::string(synth.status == 0 && train.status == 0 ? "" : synth.out + train.out);
     }
     static void TearDownTestSuite() {
+        std::error_code ec;
+        fs::remove_all(*dir_, ec);
         delete dir_;
         delete setup_;
     }
