@@ -153,14 +153,48 @@ std::map<int, std::string> SpatialPositions(const ResultScene& scene) {
     return pos;
 }
 
+float TopProbability(const EdgeRecord& e) {
+    float top = 0.0f;
+    for (int p : e.predicates) {
+        top = std::max(
+            top, p < static_cast<int>(e.predicate_probs.size()) ? e.predicate_probs[p] : 1.0f);
+    }
+    return top;
+}
+
+// The edges with predicates to draw: all of them up to `max`, else the most probable.
+// `dot` time grows faster than the edge count (2800 labelled edges: over three minutes per
+// layout) and such a picture is unreadable anyway; the files keep every relationship.
+std::set<const EdgeRecord*> DrawnEdges(const ResultScene& scene, std::size_t max,
+                                       std::size_t* with_predicates) {
+    std::vector<const EdgeRecord*> edges;
+    for (const EdgeRecord& e : scene.edges) {
+        if (!e.predicates.empty()) edges.push_back(&e);
+    }
+    *with_predicates = edges.size();
+    std::stable_sort(edges.begin(), edges.end(), [](const EdgeRecord* a, const EdgeRecord* b) {
+        return TopProbability(*a) > TopProbability(*b);
+    });
+    if (edges.size() > max) edges.resize(max);
+    return {edges.begin(), edges.end()};
+}
+
 /// Builds the graph; returns the Graphviz layout engine to use.
-std::string BuildGraph(const ResultScene& scene, Agraph_t* g) {
+std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& options, Agraph_t* g) {
     const bool predicted = scene.HasPredictions();
+    std::size_t with_predicates = 0;
+    const std::set<const EdgeRecord*> drawn =
+        predicted ? DrawnEdges(scene, options.max_drawn_edges, &with_predicates)
+                  : std::set<const EdgeRecord*>();
     Set(g, "label",
         fmt::format(
-            "{}: {} segments, {} instances, {} frames{}", scene.scan_id, scene.segments.size(),
+            "{}: {} segments, {} instances, {} frames{}{}", scene.scan_id, scene.segments.size(),
             scene.instances.size(), scene.frames,
-            scene.model.empty() ? std::string(", no predictions") : ", model " + scene.model));
+            scene.model.empty() ? std::string(", no predictions") : ", model " + scene.model,
+            drawn.size() < with_predicates
+                ? fmt::format(" (the {} most probable of {} edges with predicates drawn)",
+                              drawn.size(), with_predicates)
+                : std::string()));
     Set(g, "labelloc", "t");
     Set(g, "fontname", "Helvetica");
     Set(g, "rankdir", "TB");
@@ -170,7 +204,7 @@ std::string BuildGraph(const ResultScene& scene, Agraph_t* g) {
     Set(g, "newrank", "true");
     Set(g, "nodesep", "0.3");
     Set(g, "ranksep", "0.6");
-    Set(g, "size", "30,30");  // inches; only ever shrinks a huge graph (PNG at most 2880 px)
+    Set(g, "size", "30,30");  // inches; only ever shrinks a huge graph (PNG at most 4320 px)
     if (!predicted) Set(g, "splines", "false");
     agattr(g, AGNODE, C("shape"), C("circle"));
     agattr(g, AGNODE, C("style"), C("filled"));
@@ -227,7 +261,7 @@ std::string BuildGraph(const ResultScene& scene, Agraph_t* g) {
     for (const EdgeRecord& e : scene.edges) {
         const bool same_instance =
             scene.FindSegment(e.from)->instance == scene.FindSegment(e.to)->instance;
-        if (predicted && e.predicates.empty()) continue;  // "none": no relationship to draw
+        if (predicted && !drawn.count(&e)) continue;  // "none", or beyond max_drawn_edges
         Agedge_t* edge = agedge(g, nodes.at(e.from), nodes.at(e.to), nullptr, 1);
         if (!predicted) {
             Set(edge, "dir", "none");
@@ -255,7 +289,7 @@ std::string BuildGraph(const ResultScene& scene, Agraph_t* g) {
 
 }  // namespace
 
-GraphPictures DrawGraph(const ResultScene& scene) {
+GraphPictures DrawGraph(const ResultScene& scene, const GraphPictureOptions& options) {
     std::lock_guard<std::mutex> lock(GraphvizMutex());
     GraphvizErrors().clear();
     agseterrf(&CollectError);
@@ -266,7 +300,7 @@ GraphPictures DrawGraph(const ResultScene& scene) {
     try {
         {
             Graph graph(gvc, "scene_graph");
-            const std::string engine = BuildGraph(scene, graph.get());
+            const std::string engine = BuildGraph(scene, options, graph.get());
             out.dot = graph.Source();  // before the layout adds positions
             graph.Layout(engine);
             out.svg = graph.Render("svg");
@@ -275,7 +309,7 @@ GraphPictures DrawGraph(const ResultScene& scene) {
         // scale the SVG too), and laying out one graph twice is fragile in Graphviz 2.43: the
         // PNG gets a graph of its own.
         Graph graph(gvc, "scene_graph");
-        const std::string engine = BuildGraph(scene, graph.get());
+        const std::string engine = BuildGraph(scene, options, graph.get());
         Set(graph.get(), "dpi", "144");
         graph.Layout(engine);
         const std::string png = graph.Render("png");

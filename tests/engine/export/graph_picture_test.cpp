@@ -117,8 +117,27 @@ TEST(GraphPictureTest, DenseGraphOfManyInstancesLaysOut) {
     }
     const GraphPictures g = DrawGraph(scene);
     EXPECT_EQ(Count(g.dot, "subgraph cluster_instance_"), kSegments / 3);
+    EXPECT_EQ(Count(g.dot, " -> "), static_cast<int>(scene.edges.size()));
     EXPECT_NE(g.svg.find("</svg>"), std::string::npos);
     EXPECT_GT(g.png.size(), 1000u);
+
+    // With a cap, only the most probable edges are drawn and the title says so.
+    scene.edges[5].predicate_probs[scene.edges[5].predicates[0]] = 0.95f;
+    scene.edges[9].predicate_probs[scene.edges[9].predicates[0]] = 0.99f;
+    const GraphPictures capped = DrawGraph(scene, {.max_drawn_edges = 2});
+    EXPECT_EQ(Count(capped.dot, " -> "), 2);
+    const auto edge = [&scene](int k) {
+        std::string text = "s";  // appended: `"s" + std::to_string(...)` trips GCC 12 -Wrestrict
+        text += std::to_string(scene.edges[k].from);
+        text += " -> s";
+        text += std::to_string(scene.edges[k].to);
+        return text;
+    };
+    EXPECT_NE(capped.dot.find(edge(5)), std::string::npos) << capped.dot;
+    EXPECT_NE(capped.dot.find(edge(9)), std::string::npos) << capped.dot;
+    EXPECT_NE(capped.dot.find("the 2 most probable of " + std::to_string(scene.edges.size()) +
+                              " edges with predicates drawn"),
+              std::string::npos);
 }
 
 }  // namespace
