@@ -48,6 +48,9 @@ screenshots: build
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/kitchen-semantic.png --mode semantic
 	$(SGFUSION) synth --out out/demo/synth --scenes 1 --seed 1
 	$(SGFUSION) snapshot $(DEMO_SCENE) --out screenshots/demo-semantic.png --mode semantic --view orbit
+	$(SGFUSION) run $(DEMO_SCENE) --out out/screenshots/demo-run
+	$(SGFUSION) export out/screenshots/demo-run --out out/screenshots/demo-graph --graph-max-edges 50
+	cp out/screenshots/demo-graph/graph.png screenshots/demo-graph.png
 	$(SGFUSION) synth --out out/screenshots/synth --scenes 4 --seed 6 --frames 300
 	$(SGFUSION) synth --contact-sheet out/screenshots/synth --out screenshots/synth-contact-sheet.png --per-scene 3
 

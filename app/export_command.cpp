@@ -69,6 +69,10 @@ void RegisterExportCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--disc-sides", args->batch.exports.glb.disc_sides,
                     "triangles per disc with --surfels-as-discs")
         ->check(CLI::Range(3, 32));
+    cmd->add_option("--graph-max-edges", args->batch.exports.graph.max_drawn_edges,
+                    "draw at most this many edges with predicates in graph.dot/.svg/.png, the "
+                    "most probable")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--list", args->batch.list,
                     "batch: a text file with one sequence path per line ('#' comments)");
     cmd->add_option("--shard", args->batch.shard,

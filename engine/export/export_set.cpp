@@ -26,7 +26,7 @@ std::vector<io::OutputFile> ExportFiles(const ResultScene& scene, const std::str
     const auto path = [&out_dir](std::string_view name) {
         return (fs::path(out_dir) / std::string(name)).string();
     };
-    GraphPictures pictures = DrawGraph(scene);
+    GraphPictures pictures = DrawGraph(scene, options.graph);
     std::vector<io::OutputFile> files;
     files.emplace_back(path("scene.glb"), SceneGlb(scene, options.glb));
     files.emplace_back(path("graph.dot"), io::TextBytes(pictures.dot));

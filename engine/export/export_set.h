@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/export/gltf_writer.h"
+#include "engine/export/graph_picture.h"
 #include "engine/export/result_scene.h"
 #include "engine/io/output_files.h"
 
@@ -21,7 +22,8 @@ inline constexpr std::array<std::string_view, 8> kExportFileNames = {
 
 /// What to export and how.
 struct ExportOptions {
-    GlbOptions glb;  ///< geometry of scene.glb
+    GlbOptions glb;             ///< geometry of scene.glb
+    GraphPictureOptions graph;  ///< what graph.dot/.svg/.png draw
 };
 
 /// Counts of one export, for messages and batch summaries.

@@ -186,15 +186,26 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
     const std::set<const EdgeRecord*> drawn =
         predicted ? DrawnEdges(scene, options.max_drawn_edges, &with_predicates)
                   : std::set<const EdgeRecord*>();
+    // With predictions, segments the network did not see (too small) and that no drawn edge
+    // touches are left out: a row of grey circles would dominate the picture.
+    std::set<int> shown;
+    for (const SegmentRecord& seg : scene.segments) {
+        if (!predicted || !seg.class_probs.empty()) shown.insert(seg.id);
+    }
+    for (const EdgeRecord* e : drawn) shown.insert({e->from, e->to});
+    const std::size_t hidden = scene.segments.size() - shown.size();
     Set(g, "label",
         fmt::format(
-            "{}: {} segments, {} instances, {} frames{}{}", scene.scan_id, scene.segments.size(),
+            "{}: {} segments, {} instances, {} frames{}{}{}", scene.scan_id, scene.segments.size(),
             scene.instances.size(), scene.frames,
             scene.model.empty() ? std::string(", no predictions") : ", model " + scene.model,
             drawn.size() < with_predicates
                 ? fmt::format(" (the {} most probable of {} edges with predicates drawn)",
                               drawn.size(), with_predicates)
-                : std::string()));
+                : std::string(),
+            hidden > 0 ? fmt::format("; {} segment{} without a prediction left out", hidden,
+                                     hidden == 1 ? "" : "s")
+                       : std::string()));
     Set(g, "labelloc", "t");
     Set(g, "fontname", "Helvetica");
     Set(g, "rankdir", "TB");
@@ -222,6 +233,10 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
     for (const SegmentRecord& s : scene.segments) max_surfels = std::max(max_surfels, s.surfels);
     std::map<int, Agnode_t*> nodes;
     for (const InstanceRecord& inst : scene.instances) {
+        if (std::none_of(inst.segments.begin(), inst.segments.end(),
+                         [&shown](int id) { return shown.count(id) > 0; })) {
+            continue;
+        }
         // An instance of unknown class is one segment the network did not see (or none ran):
         // a box would add nothing.
         Agraph_t* parent = g;
@@ -235,6 +250,7 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
             Set(parent, "fontsize", "11");
         }
         for (int id : inst.segments) {
+            if (!shown.count(id)) continue;
             const SegmentRecord& s = *scene.FindSegment(id);
             Agnode_t* n = agnode(parent, C(fmt::format("s{}", id)), 1);
             const Rgb8 fill = scene.ClassColor(s.class_id);

@@ -150,6 +150,12 @@ TEST_F(ExportCliTest, ExportOfTheFixtureNamesInstancesByClass) {
                                              "unassigned_surfels", "camera_trajectory"}));
     const std::string dot = ReadFile(dir / "result" / "graph.dot");
     EXPECT_NE(dot.find("standing on 0.90"), std::string::npos);
+    const Result capped = RunSgfusion("export " + (dir / "result").string() + " --out " +
+                                      (dir / "capped").string() + " --graph-max-edges 1");
+    ASSERT_EQ(capped.status, 0) << capped.out;
+    EXPECT_NE(ReadFile(dir / "capped" / "graph.dot")
+                  .find("the 1 most probable of 4 edges with predicates drawn"),
+              std::string::npos);
 }
 
 TEST(ExportCliStatusTest, UsageBadInputAndOutputErrors) {

@@ -61,6 +61,19 @@ TEST(GraphPictureTest, InstanceBoxesAndPredicateLabels) {
     EXPECT_EQ(std::string(g.png.begin() + 1, g.png.begin() + 4), "PNG");
 }
 
+TEST(GraphPictureTest, SegmentsTheNetworkDidNotSeeAreLeftOut) {
+    ResultScene scene = Fixture(true);
+    // The wall (2) without a prediction, as for a segment under 512 surfels; its only edge
+    // (2 -> 1) predicts nothing, so nothing draws it.
+    for (SegmentRecord& s : scene.segments) {
+        if (s.id == 2) s.class_probs.clear();
+    }
+    const GraphPictures g = DrawGraph(scene);
+    EXPECT_FALSE(std::regex_search(g.dot, std::regex("\\bs2\\b"))) << g.dot;
+    EXPECT_TRUE(std::regex_search(g.dot, std::regex("\\bs1\\b")));
+    EXPECT_NE(g.dot.find("1 segment without a prediction left out"), std::string::npos);
+}
+
 TEST(GraphPictureTest, WithoutPredictionsNeighbourEdgesAtCentroids) {
     const GraphPictures g = DrawGraph(Fixture(false));
     EXPECT_EQ(Count(g.dot, "cluster"), 0);
