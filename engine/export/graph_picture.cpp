@@ -215,7 +215,7 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
     Set(g, "newrank", "true");
     Set(g, "nodesep", "0.3");
     Set(g, "ranksep", "0.6");
-    Set(g, "size", "30,30");  // inches; only ever shrinks a huge graph (PNG at most 4320 px)
+    Set(g, "size", "30,30");  // inches; only ever shrinks a huge graph (PNG at most 2880 px)
     if (!predicted) Set(g, "splines", "false");
     agattr(g, AGNODE, C("shape"), C("circle"));
     agattr(g, AGNODE, C("style"), C("filled"));
@@ -314,20 +314,15 @@ GraphPictures DrawGraph(const ResultScene& scene, const GraphPictureOptions& opt
     if (!gvc) Graph::Fail("graph.svg", "no Graphviz context");
     GraphPictures out;
     try {
-        {
-            Graph graph(gvc, "scene_graph");
-            const std::string engine = BuildGraph(scene, options, graph.get());
-            out.dot = graph.Source();  // before the layout adds positions
-            graph.Layout(engine);
-            out.svg = graph.Render("svg");
-        }
-        // The bitmap at 144 dpi for sharp text. Graphviz reads dpi at layout time (it would
-        // scale the SVG too), and laying out one graph twice is fragile in Graphviz 2.43: the
-        // PNG gets a graph of its own.
+        // One layout for both pictures: a second layout in the same process comes out
+        // differently from run to run in Graphviz 2.43 (state kept between layouts), and the
+        // PNG stays at Graphviz's 96 dpi because dpi is read at layout time and would scale
+        // the SVG too.
         Graph graph(gvc, "scene_graph");
         const std::string engine = BuildGraph(scene, options, graph.get());
-        Set(graph.get(), "dpi", "144");
+        out.dot = graph.Source();  // before the layout adds positions
         graph.Layout(engine);
+        out.svg = graph.Render("svg");
         const std::string png = graph.Render("png");
         out.png.assign(png.begin(), png.end());
     } catch (...) {

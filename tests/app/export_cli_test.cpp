@@ -150,6 +150,13 @@ TEST_F(ExportCliTest, ExportOfTheFixtureNamesInstancesByClass) {
                                              "unassigned_surfels", "camera_trajectory"}));
     const std::string dot = ReadFile(dir / "result" / "graph.dot");
     EXPECT_NE(dot.find("standing on 0.90"), std::string::npos);
+    // The same folder exported again gives the same bytes, pictures included.
+    const Result again =
+        RunSgfusion("export " + (dir / "result").string() + " --out " + (dir / "again").string());
+    ASSERT_EQ(again.status, 0) << again.out;
+    for (const std::string& name : kExportSet) {
+        EXPECT_EQ(ReadFile(dir / "again" / name), ReadFile(dir / "result" / name)) << name;
+    }
     const Result capped = RunSgfusion("export " + (dir / "result").string() + " --out " +
                                       (dir / "capped").string() + " --graph-max-edges 1");
     ASSERT_EQ(capped.status, 0) << capped.out;
