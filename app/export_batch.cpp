@@ -194,6 +194,61 @@ std::string SummaryTable(const std::vector<ScanRow>& rows) {
     return t;
 }
 
+// Runs the scans `todo` (indices into `scans`) on up to args.jobs threads into `rows`, with a
+// line per finished scan.
+void RunScans(const std::vector<ScanEntry>& scans, const std::vector<std::size_t>& todo,
+              const BatchArgs& args, const pipeline::PipelineParams& params,
+              const Predictor& predictor, std::vector<ScanRow>* rows) {
+    std::mutex print_mutex;
+    std::atomic<std::size_t> next{0};
+    std::atomic<std::size_t> finished{0};
+    const bool show_progress = args.jobs == 1;
+    const auto worker = [&] {
+        for (std::size_t t = next++; t < todo.size(); t = next++) {
+            const std::size_t k = todo[t];
+            (*rows)[k] = ProcessScanCaught(scans[k], args, params, predictor, show_progress);
+            const ScanRow& r = (*rows)[k];
+            std::lock_guard<std::mutex> lock(print_mutex);
+            const std::size_t n = ++finished;
+            if (r.status == "done") {
+                std::cout << fmt::format(
+                    "export: [{}/{}] {}: {} frames, {} segments, {} instances, {} edges, "
+                    "{:.1f} s\n",
+                    n, todo.size(), r.scan, r.frames, r.segments, r.instances, r.edges, r.time_s);
+                std::cout.flush();
+            } else {
+                std::fprintf(stderr, "sgfusion: scan failed: [%zu/%zu] %s: %s\n", n, todo.size(),
+                             r.scan.c_str(), r.error.c_str());
+            }
+        }
+    };
+    const int threads = static_cast<int>(std::min<std::size_t>(args.jobs, todo.size()));
+    std::vector<std::thread> pool;
+    for (int j = 1; j < threads; ++j) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+}
+
+// The summary table and last line; the exit status (of the first failed scan, else 0).
+int Report(const std::vector<ScanRow>& rows, const std::string& csv_path) {
+    std::size_t failed = 0, skipped = 0;
+    const ScanRow* first_failure = nullptr;
+    for (const ScanRow& r : rows) {
+        skipped += r.status == "skipped";
+        if (r.status != "failed") continue;
+        ++failed;
+        if (!first_failure) first_failure = &r;
+    }
+    std::cout << SummaryTable(rows)
+              << fmt::format("export: {} done, {} skipped, {} failed; summary in {}\n",
+                             rows.size() - failed - skipped, skipped, failed, csv_path);
+    std::cout.flush();
+    if (!first_failure) return 0;
+    std::fprintf(stderr, "sgfusion: error: %zu of %zu scans failed (first: %s: %s)\n", failed,
+                 rows.size(), first_failure->scan.c_str(), first_failure->error.c_str());
+    return first_failure->exit_code;
+}
+
 }  // namespace
 
 std::vector<ScanEntry> ReadScanList(const std::string& path) {
@@ -260,7 +315,6 @@ int RunExportBatch(const BatchArgs& args) {
         model.emplace(gnn::Model::Load(args.model.empty() ? DefaultModelPath() : args.model));
         gnn::Model::SetThreads(1);
     }
-    const Predictor predictor{model ? &*model : nullptr};
 
     std::vector<ScanRow> rows(scans.size());
     std::vector<std::size_t> todo;
@@ -277,58 +331,14 @@ int RunExportBatch(const BatchArgs& args) {
         shard_index, shard_count, args.list, scans.size(), scans.size() - todo.size(), todo.size(),
         args.jobs, args.jobs == 1 ? "" : "s");
     std::cout.flush();
-
-    std::mutex print_mutex;
-    std::atomic<std::size_t> next{0};
-    std::atomic<std::size_t> finished{0};
-    const bool show_progress = args.jobs == 1;
-    const auto worker = [&] {
-        for (std::size_t t = next++; t < todo.size(); t = next++) {
-            const std::size_t k = todo[t];
-            rows[k] = ProcessScanCaught(scans[k], args, params, predictor, show_progress);
-            const ScanRow& r = rows[k];
-            std::lock_guard<std::mutex> lock(print_mutex);
-            const std::size_t n = ++finished;
-            if (r.status == "done") {
-                std::cout << fmt::format(
-                    "export: [{}/{}] {}: {} frames, {} segments, {} instances, {} edges, "
-                    "{:.1f} s\n",
-                    n, todo.size(), r.scan, r.frames, r.segments, r.instances, r.edges, r.time_s);
-                std::cout.flush();
-            } else {
-                std::fprintf(stderr, "sgfusion: scan failed: [%zu/%zu] %s: %s\n", n, todo.size(),
-                             r.scan.c_str(), r.error.c_str());
-            }
-        }
-    };
-    const int threads = static_cast<int>(std::min<std::size_t>(args.jobs, todo.size()));
-    std::vector<std::thread> pool;
-    for (int j = 1; j < threads; ++j) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
+    RunScans(scans, todo, args, params, Predictor{model ? &*model : nullptr}, &rows);
 
     const std::string csv_name =
         shard_count == 1 ? std::string("summary.csv")
                          : fmt::format("summary-{}-of-{}.csv", shard_index, shard_count);
     const std::string csv_path = (fs::path(args.out) / csv_name).string();
     io::WriteFileAtomic(csv_path, SummaryCsv(rows));
-
-    std::size_t failed = 0, skipped = 0;
-    const ScanRow* first_failure = nullptr;
-    for (const ScanRow& r : rows) {
-        skipped += r.status == "skipped";
-        if (r.status != "failed") continue;
-        ++failed;
-        if (!first_failure) first_failure = &r;
-    }
-    std::cout << SummaryTable(rows)
-              << fmt::format("export: {} done, {} skipped, {} failed; summary in {}\n",
-                             rows.size() - failed - skipped, skipped, failed, csv_path);
-    std::cout.flush();
-    if (!first_failure) return 0;
-    std::fprintf(stderr, "sgfusion: error: %zu of %zu scans failed (first: %s: %s)\n", failed,
-                 rows.size(), first_failure->scan.c_str(), first_failure->error.c_str());
-    return first_failure->exit_code;
+    return Report(rows, csv_path);
 }
 
 }  // namespace sgf::app

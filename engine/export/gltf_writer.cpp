@@ -363,6 +363,38 @@ tinygltf::Node TrajectoryNode(const Eigen::Matrix4d& T_camera_to_world, std::siz
     return node;
 }
 
+// The optional camera trajectory: one node per processed frame under "camera_trajectory".
+int AddTrajectory(const ResultScene& scene, ModelBuilder* build) {
+    tinygltf::Node node;
+    node.name = "camera_trajectory";
+    node.extras = ToValue(json{{"poses", scene.trajectory.size()},
+                               {"convention",
+                                "one child per processed frame: T_camera_to_world with glTF camera "
+                                "axes (OpenCV x, -y, -z)"}});
+    for (std::size_t k = 0; k < scene.trajectory.size(); ++k) {
+        node.children.push_back(build->AddNode(TrajectoryNode(scene.trajectory[k], k)));
+    }
+    return build->AddNode(std::move(node));
+}
+
+// The scene (root node, graph extras) and the GLB bytes.
+std::vector<std::uint8_t> WriteGlb(tinygltf::Model* model, int root_index,
+                                   const ResultScene& scene) {
+    tinygltf::Scene gscene;
+    gscene.name = scene.scan_id;
+    gscene.nodes = {root_index};
+    gscene.extras = ToValue(SceneExtras(scene));
+    model->scenes.push_back(gscene);
+    model->defaultScene = 0;
+    tinygltf::TinyGLTF writer;
+    std::ostringstream out;
+    if (!writer.WriteGltfSceneToStream(model, out, /*prettyPrint=*/false, /*writeBinary=*/true)) {
+        throw OutputError("scene.glb", "the glTF writer failed");
+    }
+    const std::string bytes = out.str();
+    return {bytes.begin(), bytes.end()};
+}
+
 }  // namespace
 
 std::string InstanceNodeName(const InstanceRecord& instance) {
@@ -382,13 +414,12 @@ std::vector<std::uint8_t> SceneGlb(const ResultScene& scene, const GlbOptions& o
                                         : PointGeometry(scene.surfels, members);
     };
 
-    std::map<int, std::size_t> segment_index;
-    for (std::size_t k = 0; k < scene.segments.size(); ++k) segment_index[scene.segments[k].id] = k;
-
     tinygltf::Node root;
     root.name = scene.scan_id;
     const double h = std::sqrt(0.5);
     root.rotation = {-h, 0.0, 0.0, h};  // -90 degrees about x: world +z becomes glTF +y
+    std::map<int, std::size_t> segment_index;
+    for (std::size_t k = 0; k < scene.segments.size(); ++k) segment_index[scene.segments[k].id] = k;
     for (const InstanceRecord& inst : scene.instances) {
         tinygltf::Node node;
         node.name = InstanceNodeName(inst);
@@ -417,36 +448,10 @@ std::vector<std::uint8_t> SceneGlb(const ResultScene& scene, const GlbOptions& o
         node.mesh = build.AddMesh(node.name, geometry(groups.unassigned), materials.For(-1));
         root.children.push_back(build.AddNode(std::move(node)));
     }
-    if (!scene.trajectory.empty()) {
-        tinygltf::Node node;
-        node.name = "camera_trajectory";
-        node.extras =
-            ToValue(json{{"poses", scene.trajectory.size()},
-                         {"convention",
-                          "one child per processed frame: T_camera_to_world with glTF camera axes "
-                          "(OpenCV x, -y, -z)"}});
-        for (std::size_t k = 0; k < scene.trajectory.size(); ++k) {
-            node.children.push_back(build.AddNode(TrajectoryNode(scene.trajectory[k], k)));
-        }
-        root.children.push_back(build.AddNode(std::move(node)));
-    }
+    if (!scene.trajectory.empty()) root.children.push_back(AddTrajectory(scene, &build));
     const int root_index = build.AddNode(std::move(root));
     build.Finish();
-
-    tinygltf::Scene gscene;
-    gscene.name = scene.scan_id;
-    gscene.nodes = {root_index};
-    gscene.extras = ToValue(SceneExtras(scene));
-    model.scenes.push_back(gscene);
-    model.defaultScene = 0;
-
-    tinygltf::TinyGLTF writer;
-    std::ostringstream out;
-    if (!writer.WriteGltfSceneToStream(&model, out, /*prettyPrint=*/false, /*writeBinary=*/true)) {
-        throw OutputError("scene.glb", "the glTF writer failed");
-    }
-    const std::string bytes = out.str();
-    return {bytes.begin(), bytes.end()};
+    return WriteGlb(&model, root_index, scene);
 }
 
 }  // namespace sgf::exporter

@@ -179,33 +179,42 @@ std::set<const EdgeRecord*> DrawnEdges(const ResultScene& scene, std::size_t max
     return {edges.begin(), edges.end()};
 }
 
-/// Builds the graph; returns the Graphviz layout engine to use.
-std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& options, Agraph_t* g) {
-    const bool predicted = scene.HasPredictions();
-    std::size_t with_predicates = 0;
-    const std::set<const EdgeRecord*> drawn =
-        predicted ? DrawnEdges(scene, options.max_drawn_edges, &with_predicates)
-                  : std::set<const EdgeRecord*>();
+/// What a picture shows: the drawn edges and segments, and what was left out.
+struct Selection {
+    bool predicted = false;
+    std::set<const EdgeRecord*> edges;  ///< with predictions: those drawn
+    std::size_t with_predicates = 0;    ///< edges with predicates in all
+    std::set<int> segments;             ///< segment ids drawn
+    std::size_t hidden = 0;             ///< segments left out
+};
+
+Selection Select(const ResultScene& scene, const GraphPictureOptions& options) {
+    Selection sel;
+    sel.predicted = scene.HasPredictions();
+    if (sel.predicted) sel.edges = DrawnEdges(scene, options.max_drawn_edges, &sel.with_predicates);
     // With predictions, segments the network did not see (too small) and that no drawn edge
     // touches are left out: a row of grey circles would dominate the picture.
-    std::set<int> shown;
     for (const SegmentRecord& seg : scene.segments) {
-        if (!predicted || !seg.class_probs.empty()) shown.insert(seg.id);
+        if (!sel.predicted || !seg.class_probs.empty()) sel.segments.insert(seg.id);
     }
-    for (const EdgeRecord* e : drawn) shown.insert({e->from, e->to});
-    const std::size_t hidden = scene.segments.size() - shown.size();
+    for (const EdgeRecord* e : sel.edges) sel.segments.insert({e->from, e->to});
+    sel.hidden = scene.segments.size() - sel.segments.size();
+    return sel;
+}
+
+void SetGraphAttributes(const ResultScene& scene, const Selection& sel, Agraph_t* g) {
     Set(g, "label",
         fmt::format(
             "{}: {} segments, {} instances, {} frames{}{}{}", scene.scan_id, scene.segments.size(),
             scene.instances.size(), scene.frames,
             scene.model.empty() ? std::string(", no predictions") : ", model " + scene.model,
-            drawn.size() < with_predicates
+            sel.edges.size() < sel.with_predicates
                 ? fmt::format(" (the {} most probable of {} edges with predicates drawn)",
-                              drawn.size(), with_predicates)
+                              sel.edges.size(), sel.with_predicates)
                 : std::string(),
-            hidden > 0 ? fmt::format("; {} segment{} without a prediction left out", hidden,
-                                     hidden == 1 ? "" : "s")
-                       : std::string()));
+            sel.hidden > 0 ? fmt::format("; {} segment{} without a prediction left out", sel.hidden,
+                                         sel.hidden == 1 ? "" : "s")
+                           : std::string()));
     Set(g, "labelloc", "t");
     Set(g, "fontname", "Helvetica");
     Set(g, "rankdir", "TB");
@@ -216,7 +225,7 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
     Set(g, "nodesep", "0.3");
     Set(g, "ranksep", "0.6");
     Set(g, "size", "30,30");  // inches; only ever shrinks a huge graph (PNG at most 2880 px)
-    if (!predicted) Set(g, "splines", "false");
+    if (!sel.predicted) Set(g, "splines", "false");
     agattr(g, AGNODE, C("shape"), C("circle"));
     agattr(g, AGNODE, C("style"), C("filled"));
     agattr(g, AGNODE, C("fontname"), C("Helvetica"));
@@ -226,21 +235,23 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
     agattr(g, AGNODE, C("penwidth"), C("0.8"));
     agattr(g, AGEDGE, C("fontname"), C("Helvetica"));
     agattr(g, AGEDGE, C("fontsize"), C("9"));
+}
 
+// A box per instance of known class (an instance of unknown class is one segment the network
+// did not see, or none ran: a box would add nothing), a circle per drawn segment.
+std::map<int, Agnode_t*> AddSegments(const ResultScene& scene, const Selection& sel, Agraph_t* g) {
     const std::map<int, std::string> pinned =
-        predicted ? std::map<int, std::string>() : SpatialPositions(scene);
+        sel.predicted ? std::map<int, std::string>() : SpatialPositions(scene);
     int max_surfels = 1;
     for (const SegmentRecord& s : scene.segments) max_surfels = std::max(max_surfels, s.surfels);
     std::map<int, Agnode_t*> nodes;
     for (const InstanceRecord& inst : scene.instances) {
         if (std::none_of(inst.segments.begin(), inst.segments.end(),
-                         [&shown](int id) { return shown.count(id) > 0; })) {
+                         [&sel](int id) { return sel.segments.count(id) > 0; })) {
             continue;
         }
-        // An instance of unknown class is one segment the network did not see (or none ran):
-        // a box would add nothing.
         Agraph_t* parent = g;
-        if (predicted && inst.class_id >= 0) {
+        if (sel.predicted && inst.class_id >= 0) {
             parent = agsubg(g, C(fmt::format("cluster_instance_{}", inst.id)), 1);
             Set(parent, "label", fmt::format("{}_{}", inst.class_name, inst.id));
             Set(parent, "style", "rounded");
@@ -250,7 +261,7 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
             Set(parent, "fontsize", "11");
         }
         for (int id : inst.segments) {
-            if (!shown.count(id)) continue;
+            if (!sel.segments.count(id)) continue;
             const SegmentRecord& s = *scene.FindSegment(id);
             Agnode_t* n = agnode(parent, C(fmt::format("s{}", id)), 1);
             const Rgb8 fill = scene.ClassColor(s.class_id);
@@ -262,7 +273,7 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
             Set(n, "tooltip",
                 fmt::format("segment {}: {}{} ({} surfels)", id, s.class_name,
                             s.class_probs.empty() ? "" : fmt::format(" {:.2f}", p), s.surfels));
-            if (!predicted) {
+            if (!sel.predicted) {
                 // Area by surfel count, so the big structures stand out of the crowd.
                 const double w = 0.12 + 0.5 * std::sqrt(static_cast<double>(s.surfels) /
                                                         std::max(1, max_surfels));
@@ -273,19 +284,22 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
             nodes[id] = n;
         }
     }
+    return nodes;
+}
 
+void AddEdges(const ResultScene& scene, const Selection& sel, const std::map<int, Agnode_t*>& nodes,
+              Agraph_t* g) {
     for (const EdgeRecord& e : scene.edges) {
-        const bool same_instance =
-            scene.FindSegment(e.from)->instance == scene.FindSegment(e.to)->instance;
-        if (predicted && !drawn.count(&e)) continue;  // "none", or beyond max_drawn_edges
+        if (sel.predicted && !sel.edges.count(&e)) continue;  // "none", or beyond the cap
         Agedge_t* edge = agedge(g, nodes.at(e.from), nodes.at(e.to), nullptr, 1);
-        if (!predicted) {
+        if (!sel.predicted) {
             Set(edge, "dir", "none");
             Set(edge, "color", "#d4d4d4");
             Set(edge, "penwidth", "0.4");
             continue;
         }
-        if (same_instance) {  // the "same part" links that made the instance: quiet
+        if (scene.FindSegment(e.from)->instance == scene.FindSegment(e.to)->instance) {
+            // The "same part" links that made the instance: quiet.
             const std::string rest = EdgeLabel(scene, e, SamePartId(scene));
             Set(edge, "style", "dashed");
             Set(edge, "color", "#909090");
@@ -300,7 +314,14 @@ std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& opti
         Set(edge, "label", EdgeLabel(scene, e));
         Set(edge, "color", "#404040");
     }
-    return predicted ? "dot" : "neato";
+}
+
+/// Builds the graph; returns the Graphviz layout engine to use.
+std::string BuildGraph(const ResultScene& scene, const GraphPictureOptions& options, Agraph_t* g) {
+    const Selection sel = Select(scene, options);
+    SetGraphAttributes(scene, sel, g);
+    AddEdges(scene, sel, AddSegments(scene, sel, g), g);
+    return sel.predicted ? "dot" : "neato";
 }
 
 }  // namespace

@@ -177,41 +177,52 @@ int MajorityClass(const ResultScene& scene, const std::vector<int>& members) {
         ->first;
 }
 
+// graph.json's `instances` list: each segment at most once. Fills `instance_of` (segment ->
+// instance).
+std::map<int, InstanceRecord> ParseInstanceList(const Reader& r, const json& list,
+                                                const ResultScene& scene,
+                                                std::map<int, int>* instance_of) {
+    std::map<int, InstanceRecord> instances;
+    r.Array(list, "instances");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const json& i = list[k];
+        const std::string where = At("instances", k);
+        InstanceRecord inst;
+        inst.id = r.Int(r.Get(i, "id", where), where + ".id");
+        if (instances.count(inst.id)) r.Fail(where + ".id", "instance id listed twice");
+        const std::string cls = r.String(r.Get(i, "class", where), where + ".class");
+        inst.class_id = IndexOf(scene.class_names, cls);
+        if (inst.class_id < 0 && cls != kUnknownClass) {
+            r.Fail(where + ".class", "'" + cls + "' is not in labels.classes");
+        }
+        inst.class_name = cls;
+        for (const json& s : r.Array(r.Get(i, "segments", where), where + ".segments")) {
+            const int id = r.Int(s, where + ".segments");
+            if (!scene.FindSegment(id)) {
+                r.Fail(where + ".segments", "segment " + std::to_string(id) + " unknown");
+            }
+            if (instance_of->count(id)) {
+                r.Fail(where + ".segments", "segment " + std::to_string(id) +
+                                                " is also in instance " +
+                                                std::to_string(instance_of->at(id)));
+            }
+            (*instance_of)[id] = inst.id;
+            inst.segments.push_back(id);
+        }
+        if (inst.segments.empty()) r.Fail(where + ".segments", "instance without segments");
+        instances[inst.id] = std::move(inst);
+    }
+    return instances;
+}
+
 // Instances: graph.json's `instances` where given (authoritative; each segment at most once and
 // consistent with its own `instance` field), the rest grouped by their `instance` field (which
 // defaults to the segment's own id: one instance per segment).
 void BuildInstances(const Reader& r, const json& graph, ResultScene* scene) {
-    std::map<int, InstanceRecord> instances;
     std::map<int, int> instance_of;  // segment -> instance
+    std::map<int, InstanceRecord> instances;
     if (const json* list = r.Optional(graph, "instances")) {
-        r.Array(*list, "instances");
-        for (std::size_t k = 0; k < list->size(); ++k) {
-            const json& i = (*list)[k];
-            const std::string where = At("instances", k);
-            InstanceRecord inst;
-            inst.id = r.Int(r.Get(i, "id", where), where + ".id");
-            if (instances.count(inst.id)) r.Fail(where + ".id", "instance id listed twice");
-            const std::string cls = r.String(r.Get(i, "class", where), where + ".class");
-            inst.class_id = IndexOf(scene->class_names, cls);
-            if (inst.class_id < 0 && cls != kUnknownClass) {
-                r.Fail(where + ".class", "'" + cls + "' is not in labels.classes");
-            }
-            inst.class_name = cls;
-            for (const json& s : r.Array(r.Get(i, "segments", where), where + ".segments")) {
-                const int id = r.Int(s, where + ".segments");
-                const SegmentRecord* seg = scene->FindSegment(id);
-                if (!seg) r.Fail(where + ".segments", "segment " + std::to_string(id) + " unknown");
-                if (instance_of.count(id)) {
-                    r.Fail(where + ".segments", "segment " + std::to_string(id) +
-                                                    " is also in instance " +
-                                                    std::to_string(instance_of[id]));
-                }
-                instance_of[id] = inst.id;
-                inst.segments.push_back(id);
-            }
-            if (inst.segments.empty()) r.Fail(where + ".segments", "instance without segments");
-            instances[inst.id] = std::move(inst);
-        }
+        instances = ParseInstanceList(r, *list, *scene, &instance_of);
     }
     std::map<int, std::vector<int>> grouped;  // instance field -> segments not listed
     for (const SegmentRecord& s : scene->segments) {
