@@ -14,10 +14,7 @@ check() {  # check DESCRIPTION REGEX ALLOWED_PATH_REGEX DIRS...
 }
 
 check "ImGui/GLFW"  'imgui|GLFW/'          '^ui/'                 engine
-check "LibTorch"    'torch/'               '^engine/gnn/(.*\.cpp|network\.h)$' engine app ui
-# engine/gnn/network.h is the module's internal LibTorch header: only engine/gnn/*.cpp include it.
-hits=$(grep -rlE '#include *"engine/gnn/network\.h"' engine app ui tests 2>/dev/null | grep -vE '^engine/gnn/.*\.cpp$' || true)
-[ -n "$hits" ] && fail "engine/gnn/network.h (LibTorch) included outside engine/gnn/*.cpp: $(echo $hits)"
+check "LibTorch"    'torch/|ATen/'         '^engine/gnn/.*\.cpp$' engine app ui
 check "GL"          'GL/|glad/|epoxy/'     '^engine/render/'      engine
 check "OpenCV"      'opencv2/'             '^engine/(io|recon)/.*\.cpp$' engine ui
 check "tinygltf"    'tiny_gltf'            '^engine/export/.*\.cpp$' engine app ui
