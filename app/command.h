@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/gnn/model.h"
 #include "engine/io/frame_source.h"
 #include "engine/pipeline/pipeline_params.h"
 
@@ -54,6 +55,10 @@ void RegisterExportCommand(CLI::App& app, CommandRun& run);
 void SetInvocation(int argc, char** argv);
 /// The recorded command line, arguments separated by spaces.
 const std::string& Invocation();
+
+/// The model at `path` (DefaultModelPath() when empty), with LibTorch pinned to one thread (the
+/// other core reconstructs). Throws InputError naming the file on a missing or broken model.
+gnn::Model LoadInferenceModel(const std::string& path);
 
 /// The shipped model: `SGF_MODEL` when set, else assets/models/sgfusion (beside the source
 /// tree the binary was built from, or `share/sgfusion/models` next to an installed binary).

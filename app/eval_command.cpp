@@ -99,8 +99,7 @@ void PrintGraphMetrics(const std::string& mode, const eval::GraphMetrics& m) {
 
 int RunGraphEval(const EvalArgs& args) {
     const std::string model_path = args.model.empty() ? DefaultModelPath() : args.model;
-    const gnn::Model model = gnn::Model::Load(model_path);
-    gnn::Model::SetThreads(1);
+    const gnn::Model model = LoadInferenceModel(model_path);
     const std::vector<std::string> scenes = pipeline::ListGeneratedScenes(args.data);
     const std::string cache = args.cache.empty()
                                   ? (std::filesystem::path(args.data) / "graph-cache").string()

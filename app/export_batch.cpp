@@ -22,7 +22,6 @@
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
 #include "engine/gnn/model.h"
-#include "engine/graph/graph_sample.h"
 #include "engine/io/image_io.h"
 #include "engine/io/output_files.h"
 #include "engine/pipeline/pipeline.h"
@@ -91,11 +90,9 @@ struct Predictor {
 
     std::optional<pipeline::GraphPredictions> Predict(const pipeline::Pipeline& pipe) const {
         if (!model) return std::nullopt;
-        const graph::GraphSample sample =
-            graph::BuildGraphSample(pipe.map(), pipe.graph(), model->config().points, 7);
         static std::mutex mutex;
         std::lock_guard<std::mutex> lock(mutex);
-        return pipeline::MakeGraphPredictions(sample, model->Predict(sample), model->id());
+        return pipeline::PredictGraph(pipe.map(), pipe.graph(), *model);
     }
 };
 
@@ -312,8 +309,7 @@ int RunExportBatch(const BatchArgs& args) {
     // one error, not a batch of empty graphs.
     std::optional<gnn::Model> model;
     if (!args.pipeline.no_gnn) {
-        model.emplace(gnn::Model::Load(args.model.empty() ? DefaultModelPath() : args.model));
-        gnn::Model::SetThreads(1);
+        model.emplace(LoadInferenceModel(args.model));
     }
 
     std::vector<ScanRow> rows(scans.size());

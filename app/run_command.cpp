@@ -14,7 +14,6 @@
 #include "engine/core/error.h"
 #include "engine/export/export_set.h"
 #include "engine/gnn/model.h"
-#include "engine/graph/graph_sample.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/run_outputs.h"
 #include "engine/pipeline/sequence_run.h"
@@ -41,8 +40,7 @@ int RunRun(const RunArgs& args) {
     // Load the model before any work: a missing or broken model is an error, never an empty graph.
     std::optional<gnn::Model> model;
     if (!args.pipeline.no_gnn) {
-        model.emplace(gnn::Model::Load(args.model.empty() ? DefaultModelPath() : args.model));
-        gnn::Model::SetThreads(1);
+        model.emplace(LoadInferenceModel(args.model));
     }
 
     pipeline::Pipeline pipe(params);
@@ -59,11 +57,7 @@ int RunRun(const RunArgs& args) {
     const std::string scan_id = pipeline::ScanIdFromPath(args.path);
     // Until the online GNN thread lands, the network predicts once on the final graph.
     std::optional<pipeline::GraphPredictions> predictions;
-    if (model) {
-        const graph::GraphSample sample =
-            graph::BuildGraphSample(pipe.map(), pipe.graph(), model->config().points, 7);
-        predictions = pipeline::MakeGraphPredictions(sample, model->Predict(sample), model->id());
-    }
+    if (model) predictions = pipeline::PredictGraph(pipe.map(), pipe.graph(), *model);
     pipeline::WriteFilesAtomic({
         {(dir / "segments.ply").string(), pipeline::SegmentsPly(pipe.map())},
         {(dir / "graph.json").string(),

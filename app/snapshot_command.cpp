@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -11,11 +12,10 @@
 
 #include "app/command.h"
 #include "engine/core/point_cloud.h"
-#include "engine/gnn/model.h"
-#include "engine/graph/graph_sample.h"
 #include "engine/io/image_io.h"
 #include "engine/io/label_set.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/run_outputs.h"
 #include "engine/render/orbit_camera.h"
 #include "engine/render/renderer.h"
 
@@ -106,14 +106,11 @@ OrientedPointCloud MapCloud(io::FrameSource& source, const SnapshotArgs& args, P
     // semantic: the network's class per predicted segment (one prediction on the final map).
     std::unordered_map<std::int64_t, int> segment_class;
     if (args.mode == "semantic") {
-        const gnn::Model model =
-            gnn::Model::Load(args.model.empty() ? DefaultModelPath() : args.model);
-        gnn::Model::SetThreads(1);
-        const graph::GraphSample sample =
-            graph::BuildGraphSample(map, pipe.graph(), model.config().points, 7);
-        const gnn::Prediction p = model.Predict(sample);
-        for (std::size_t k = 0; k < sample.nodes(); ++k) {
-            segment_class[sample.node_ids[k].value()] = p.ArgmaxClass(k);
+        const pipeline::GraphPredictions p =
+            pipeline::PredictGraph(map, pipe.graph(), LoadInferenceModel(args.model));
+        for (const auto& [seg, probs] : p.node_probs) {
+            segment_class[seg.value()] =
+                static_cast<int>(std::max_element(probs.begin(), probs.end()) - probs.begin());
         }
     }
     const auto color_of = [&](std::size_t i) -> Rgb8 {

@@ -56,6 +56,12 @@ void SetInvocation(int argc, char** argv) {
 
 const std::string& Invocation() { return InvocationStorage(); }
 
+gnn::Model LoadInferenceModel(const std::string& path) {
+    gnn::Model model = gnn::Model::Load(path.empty() ? DefaultModelPath() : path);
+    gnn::Model::SetThreads(1);
+    return model;
+}
+
 std::string DefaultModelPath() {
     if (const char* env = std::getenv("SGF_MODEL"); env != nullptr && *env != '\0') return env;
     return std::string(SGF_ASSET_DIR) + "/models/sgfusion";

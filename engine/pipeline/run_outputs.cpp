@@ -110,6 +110,13 @@ GraphPredictions MakeGraphPredictions(const graph::GraphSample& sample, const gn
     return out;
 }
 
+GraphPredictions PredictGraph(const recon::SurfelMap& map, const graph::SceneGraph& graph,
+                              const gnn::Model& model) {
+    const graph::GraphSample sample =
+        graph::BuildGraphSample(map, graph, model.config().points, /*seed=*/7);
+    return MakeGraphPredictions(sample, model.Predict(sample), model.id());
+}
+
 namespace {
 
 template <std::size_t N>

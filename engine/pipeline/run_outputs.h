@@ -42,6 +42,11 @@ GraphPredictions MakeGraphPredictions(const graph::GraphSample& sample, const gn
                                       const std::string& model_id,
                                       float predicate_threshold = 0.5f);
 
+/// The network's predictions for the current graph of `pipe` (nodes with enough stable
+/// surfels, `model.config().points` sampled points each, a fixed sampling seed).
+GraphPredictions PredictGraph(const recon::SurfelMap& map, const graph::SceneGraph& graph,
+                              const gnn::Model& model);
+
 /// graph.json text: scan id, frames processed, parameters, segments with their properties and
 /// neighbour edges with the 11-d descriptor of from -> to. Without predictions one entry per
 /// neighbour pair (from < to); with them one entry per direction, class and predicate
