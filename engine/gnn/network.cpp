@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/hash.h"
 #include "engine/gnn/gnn_config.h"
 #include "engine/graph/graph_sample.h"
 #include "engine/io/image_io.h"
@@ -447,12 +448,6 @@ using nlohmann::json;
 constexpr const char* kFormat = "sgfusion-model";
 constexpr int kFormatVersion = 1;
 
-std::uint64_t Fnv1a(const std::vector<std::uint8_t>& bytes) {
-    std::uint64_t h = 0xcbf29ce484222325ull;
-    for (std::uint8_t b : bytes) h = (h ^ b) * 0x100000001b3ull;
-    return h;
-}
-
 std::string Hex(std::uint64_t v) {
     std::ostringstream s;
     s << std::hex << v;
@@ -553,7 +548,7 @@ Model Model::Load(const std::string& path) {
                              " bytes, metadata says " + std::to_string(w.value("bytes", -1)) +
                              " (truncated or replaced)");
     }
-    if (w.value("fnv1a64", "") != Hex(Fnv1a(weights))) {
+    if (w.value("fnv1a64", "") != Hex(Fnv1a64(weights))) {
         throw InputError(weights_path, std::nullopt, "weights checksum mismatch (corrupt file)");
     }
     impl->net = SceneGraphNet(impl->config);
@@ -610,7 +605,7 @@ void Model::Save(const std::string& path, const std::string& metadata_json) cons
     meta["parameters"] = ParameterCount();
     meta["weights"] = {{"file", fs::path(weights_path).filename().string()},
                        {"bytes", weights.size()},
-                       {"fnv1a64", Hex(Fnv1a(weights))}};
+                       {"fnv1a64", Hex(Fnv1a64(weights))}};
     io::WriteFileAtomic(weights_path, weights);
     io::WriteFileAtomic(meta_path, meta.dump(2) + "\n");
 }

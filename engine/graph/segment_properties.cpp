@@ -4,18 +4,11 @@
 #include <cmath>
 
 #include "engine/core/error.h"
+#include "engine/core/hash.h"
 
 namespace sgf::graph {
 
 namespace {
-
-// SplitMix64: small, fast and identical on every platform (std distributions are not).
-std::uint64_t SplitMix64(std::uint64_t* state) {
-    std::uint64_t z = (*state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
 
 // Uniform integer in [0, bound); the modulo bias is below bound / 2^64, negligible here.
 std::size_t Below(std::uint64_t* state, std::size_t bound) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/hash.h"
 #include "engine/eval/graph_labels.h"
 #include "engine/eval/gt_scene.h"
 #include "engine/io/frame_source.h"
@@ -21,19 +22,13 @@ namespace fs = std::filesystem;
 
 constexpr int kExtractVersion = 2;  // bump when extraction or labelling changes
 
-std::uint64_t Fnv1a(const std::string& s) {
-    std::uint64_t h = 0xcbf29ce484222325ull;
-    for (char c : s) h = (h ^ static_cast<std::uint8_t>(c)) * 0x100000001b3ull;
-    return h;
-}
-
 std::string CacheKey(const PipelineParams& params, const ExtractParams& extract) {
     std::ostringstream s;
     s << kExtractVersion << PipelineParamsToJson(params, -1) << extract.points_per_node << ':'
       << extract.seed << ':' << extract.assign_distance_m;
     for (double f : extract.fractions) s << ':' << f;
     std::ostringstream hex;
-    hex << std::hex << Fnv1a(s.str());
+    hex << std::hex << Fnv1a64(s.str());
     return hex.str();
 }
 
@@ -144,10 +139,8 @@ std::uint64_t SceneSeed(const std::string& scene_dir) {
 }
 
 bool InValidationSplit(std::uint64_t scene_seed, double share) {
-    std::uint64_t z = scene_seed + 0x9e3779b97f4a7c15ull;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
+    std::uint64_t state = scene_seed;
+    const std::uint64_t z = SplitMix64(&state);
     return static_cast<double>(z % 10000) < share * 10000.0;
 }
 
