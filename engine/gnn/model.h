@@ -24,6 +24,16 @@ struct Prediction {
     int ArgmaxClass(std::size_t i) const;
 };
 
+/// Feature vectors of one network level, one row per node or edge (row-major).
+struct FeatureRows {
+    int dim = 0;
+    std::vector<float> data;  ///< rows() x dim
+    std::size_t rows() const { return dim > 0 ? data.size() / static_cast<std::size_t>(dim) : 0; }
+    const float* Row(std::size_t i) const {
+        return data.data() + i * static_cast<std::size_t>(dim);
+    }
+};
+
 /// A network with its weights.
 class Model {
 public:
@@ -45,6 +55,25 @@ public:
     /// Inference on one graph (no gradients, dropout off). Nodes with more stored points than
     /// the configured number use the first `points`; with fewer, points repeat.
     Prediction Predict(const graph::GraphSample& sample) const;
+
+    // The forward pass in pieces, for incremental inference (gnn::IncrementalPredictor): the
+    // pieces chained over a whole graph give Predict's result. No gradients, dropout off.
+
+    /// Level-0 node features (PointNet + geometry) of the rows `nodes` of `sample` (all when
+    /// empty), in that order.
+    FeatureRows EncodeNodes(const graph::GraphSample& sample, const std::vector<int>& nodes) const;
+    /// Level-0 edge features of `descriptors` (count x graph::kEdgeDescriptorSize).
+    FeatureRows EncodeEdges(const std::vector<float>& descriptors) const;
+    /// GNN layer `layer` (0-based) over a graph given by the previous level's features of its
+    /// nodes and directed edges (`from`/`to`: row indices into `node`). Applies the network's
+    /// between-layer ReLU to the inputs when `layer` > 0. Returns the new node and edge features.
+    std::pair<FeatureRows, FeatureRows> Layer(int layer, const FeatureRows& node,
+                                              const FeatureRows& edge, const std::vector<int>& from,
+                                              const std::vector<int>& to) const;
+    /// Class probabilities (rows x kNumClasses) of last-level node features.
+    std::vector<float> ClassProbs(const FeatureRows& node) const;
+    /// Predicate probabilities (rows x kNumPredicates) of last-level edge features.
+    std::vector<float> PredicateProbs(const FeatureRows& edge) const;
 
     const NetworkConfig& config() const;
     /// The id recorded in the metadata (empty for a created model).

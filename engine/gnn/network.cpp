@@ -626,6 +626,86 @@ Prediction Model::Predict(const graph::GraphSample& sample) const {
     return p;
 }
 
+namespace {
+
+torch::Tensor ToTensor(const FeatureRows& f) {
+    return torch::from_blob(const_cast<float*>(f.data.data()),
+                            {static_cast<std::int64_t>(f.rows()), f.dim}, torch::kFloat32);
+}
+
+FeatureRows ToRows(const torch::Tensor& t) {
+    const torch::Tensor c = t.contiguous();
+    FeatureRows f;
+    f.dim = static_cast<int>(c.size(1));
+    f.data.assign(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+    return f;
+}
+
+std::vector<float> ToVector(const torch::Tensor& t) {
+    const torch::Tensor c = t.contiguous();
+    return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
+}
+
+torch::Tensor IndexTensor(const std::vector<int>& v) {
+    return torch::tensor(std::vector<std::int64_t>(v.begin(), v.end()), torch::kInt64);
+}
+
+}  // namespace
+
+FeatureRows Model::EncodeNodes(const graph::GraphSample& sample,
+                               const std::vector<int>& nodes) const {
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    const auto n = static_cast<std::int64_t>(sample.nodes());
+    torch::Tensor geometry = torch::from_blob(const_cast<float*>(sample.node_geometry.data()),
+                                              {n, graph::kNodeGeometrySize}, torch::kFloat32);
+    if (!nodes.empty()) geometry = geometry.index_select(0, IndexTensor(nodes));
+    const torch::Tensor points = PointTensor(sample, impl_->config, nodes);
+    if (points.size(0) == 0) return FeatureRows{impl_->config.node_dim, {}};
+    return ToRows(impl_->net->EncodeNodes(points, geometry));
+}
+
+FeatureRows Model::EncodeEdges(const std::vector<float>& descriptors) const {
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    const auto e = static_cast<std::int64_t>(descriptors.size() / graph::kEdgeDescriptorSize);
+    if (e == 0) return FeatureRows{impl_->config.edge_dim, {}};
+    return ToRows(impl_->net->EncodeEdges(torch::from_blob(
+        const_cast<float*>(descriptors.data()), {e, graph::kEdgeDescriptorSize}, torch::kFloat32)));
+}
+
+std::pair<FeatureRows, FeatureRows> Model::Layer(int layer, const FeatureRows& node,
+                                                 const FeatureRows& edge,
+                                                 const std::vector<int>& from,
+                                                 const std::vector<int>& to) const {
+    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
+    SGF_ASSERT(from.size() == to.size() && from.size() == edge.rows());
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    torch::Tensor n = ToTensor(node), e = ToTensor(edge);
+    if (layer > 0) {
+        n = torch::relu(n);
+        e = torch::relu(e);
+    }
+    const auto [new_node, new_edge] =
+        impl_->net->layer(layer)->forward(n, e, IndexTensor(from), IndexTensor(to));
+    return {ToRows(new_node), ToRows(new_edge)};
+}
+
+std::vector<float> Model::ClassProbs(const FeatureRows& node) const {
+    if (node.rows() == 0) return {};
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    return ToVector(impl_->net->ClassHead(ToTensor(node)).exp());
+}
+
+std::vector<float> Model::PredicateProbs(const FeatureRows& edge) const {
+    if (edge.rows() == 0) return {};
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    return ToVector(torch::sigmoid(impl_->net->PredicateHead(ToTensor(edge))));
+}
+
 const NetworkConfig& Model::config() const { return impl_->config; }
 const std::string& Model::id() const { return impl_->id; }
 const std::string& Model::metadata() const { return impl_->metadata; }

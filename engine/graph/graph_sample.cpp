@@ -124,6 +124,41 @@ std::array<float, kNodeGeometrySize> NodeGeometry(const SegmentProperties& p, fl
             SafeLog(size.maxCoeff(), min_extent_m)};
 }
 
+namespace {
+
+void AppendNode(const recon::SurfelMap& map, const SceneGraph& graph, SegmentId id,
+                const SegmentProperties& p, std::uint64_t seed, GraphSample* s) {
+    s->node_ids.push_back(id);
+    s->node_surfels.push_back(p.surfel_count);
+    const auto geometry = NodeGeometry(p, graph.params().min_extent_m);
+    s->node_geometry.insert(s->node_geometry.end(), geometry.begin(), geometry.end());
+    const SegmentSample sample = SampleStableSurfels(map, id, s->points_per_node, seed);
+    for (std::size_t k = 0; k < sample.positions.size(); ++k) {
+        const Eigen::Vector3f& x = sample.positions[k];
+        const Eigen::Vector3f& n = sample.normals[k];
+        const Rgb8 c = sample.colors[k];
+        s->points.insert(s->points.end(), {x.x(), x.y(), x.z(), c.r / 255.0f, c.g / 255.0f,
+                                           c.b / 255.0f, n.x(), n.y(), n.z()});
+    }
+}
+
+}  // namespace
+
+GraphSample BuildNodeSamples(const recon::SurfelMap& map, const SceneGraph& graph,
+                             const std::vector<SegmentId>& ids, int points_per_node,
+                             std::uint64_t seed) {
+    SGF_ASSERT(points_per_node > 0);
+    GraphSample s;
+    s.frame = graph.frame() + 1;
+    s.points_per_node = points_per_node;
+    for (SegmentId id : ids) {
+        const SegmentProperties* p = graph.Node(id);
+        if (p == nullptr || p->surfel_count <= 0) continue;
+        AppendNode(map, graph, id, *p, seed, &s);
+    }
+    return s;
+}
+
 GraphSample BuildGraphSample(const recon::SurfelMap& map, const SceneGraph& graph,
                              int points_per_node, std::uint64_t seed, bool all_nodes) {
     SGF_ASSERT(points_per_node > 0);
@@ -135,18 +170,7 @@ GraphSample BuildGraphSample(const recon::SurfelMap& map, const SceneGraph& grap
         if (!all_nodes && p.surfel_count < graph.params().min_surfels) continue;
         if (p.surfel_count <= 0) continue;
         index[id] = static_cast<int>(s.node_ids.size());
-        s.node_ids.push_back(id);
-        s.node_surfels.push_back(p.surfel_count);
-        const auto geometry = NodeGeometry(p, graph.params().min_extent_m);
-        s.node_geometry.insert(s.node_geometry.end(), geometry.begin(), geometry.end());
-        const SegmentSample sample = SampleStableSurfels(map, id, points_per_node, seed);
-        for (std::size_t k = 0; k < sample.positions.size(); ++k) {
-            const Eigen::Vector3f& x = sample.positions[k];
-            const Eigen::Vector3f& n = sample.normals[k];
-            const Rgb8 c = sample.colors[k];
-            s.points.insert(s.points.end(), {x.x(), x.y(), x.z(), c.r / 255.0f, c.g / 255.0f,
-                                             c.b / 255.0f, n.x(), n.y(), n.z()});
-        }
+        AppendNode(map, graph, id, p, seed, &s);
     }
     for (const auto& [a, b] : graph.Edges()) {
         const auto ia = index.find(a);

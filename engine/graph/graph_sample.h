@@ -64,6 +64,13 @@ std::array<float, kNodeGeometrySize> NodeGeometry(const SegmentProperties& p, fl
 GraphSample BuildGraphSample(const recon::SurfelMap& map, const SceneGraph& graph,
                              int points_per_node, std::uint64_t seed, bool all_nodes = false);
 
+/// The node part of a sample (ids, surfel counts, points, geometry; no edges) for the nodes
+/// `ids` of `graph` (ids that are not nodes or have no stable surfel are left out), sampled as
+/// BuildGraphSample does. The inputs of an incremental prediction update.
+GraphSample BuildNodeSamples(const recon::SurfelMap& map, const SceneGraph& graph,
+                             const std::vector<SegmentId>& ids, int points_per_node,
+                             std::uint64_t seed);
+
 /// A copy of `s` that keeps about `share` of its neighbour pairs (both directions of a pair stay
 /// or go together), chosen by a hash of the pair's segment ids and `seed` (the paper's "50% of
 /// edges" evaluation).

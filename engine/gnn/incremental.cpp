@@ -1,0 +1,325 @@
+#include "engine/gnn/incremental.h"
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+#include "engine/core/error.h"
+#include "engine/io/label_set.h"
+
+namespace sgf::gnn {
+namespace {
+
+using graph::SegmentPair;
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+template <typename T>
+std::vector<T> Sorted(const std::set<T>& s) {
+    return {s.begin(), s.end()};
+}
+
+}  // namespace
+
+IncrementalPredictor::IncrementalPredictor(const Model& model) : model_(&model) {}
+
+void IncrementalPredictor::Clear() {
+    nodes_.clear();
+    edges_.clear();
+    incoming_.clear();
+}
+
+UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
+    const auto start = Clock::now();
+    const int layers = model_->config().layers;
+    UpdateOutput out;
+    out.graph_version = in.graph_version;
+    out.frame = in.frame;
+    out.stats.layer_nodes.assign(static_cast<std::size_t>(layers), 0);
+    out.stats.layer_edges.assign(static_cast<std::size_t>(layers), 0);
+    out.stats.layer_ms.assign(static_cast<std::size_t>(layers), 0.0);
+    if (in.fed.nodes() > 0) {
+        SGF_ASSERT(points_per_node_ == 0 || points_per_node_ == in.fed.points_per_node);
+        points_per_node_ = in.fed.points_per_node;
+    }
+
+    // Which nodes exist after this update: those of the input with features (cached or fed).
+    std::map<SegmentId, int> fed_row;
+    for (std::size_t i = 0; i < in.fed.nodes(); ++i) {
+        fed_row[in.fed.node_ids[i]] = static_cast<int>(i);
+    }
+    std::set<SegmentId> present;
+    for (SegmentId id : in.nodes) {
+        if (fed_row.count(id) > 0 || nodes_.count(id) > 0) present.insert(id);
+    }
+    std::set<SegmentPair> edge_set;
+    std::vector<std::size_t> edge_row;  // index into in.edges of each kept edge, in key order
+    {
+        std::map<SegmentPair, std::size_t> rows;
+        for (std::size_t k = 0; k < in.edges.size(); ++k) {
+            const auto& [a, b] = in.edges[k];
+            if (a != b && present.count(a) > 0 && present.count(b) > 0) rows[in.edges[k]] = k;
+        }
+        for (const auto& [key, k] : rows) {
+            edge_set.insert(key);
+            edge_row.push_back(k);
+        }
+    }
+
+    // Removals: gone nodes and edges leave the cache; a node that lost an incoming edge must
+    // aggregate again from the first GNN layer on.
+    std::set<SegmentId> regather;
+    for (auto it = nodes_.begin(); it != nodes_.end();) {
+        it = present.count(it->first) > 0 ? std::next(it) : nodes_.erase(it);
+    }
+    for (auto it = edges_.begin(); it != edges_.end();) {
+        if (edge_set.count(it->first) > 0) {
+            ++it;
+            continue;
+        }
+        if (present.count(it->first.second) > 0) regather.insert(it->first.second);
+        it = edges_.erase(it);
+    }
+
+    // Level 0, nodes: the fed ones.
+    std::set<SegmentId> changed_nodes;
+    {
+        const auto t = Clock::now();
+        std::vector<int> rows;
+        std::vector<SegmentId> ids;
+        for (const auto& [id, row] : fed_row) {
+            if (present.count(id) == 0) continue;
+            rows.push_back(row);
+            ids.push_back(id);
+        }
+        if (!rows.empty()) {
+            const FeatureRows f = model_->EncodeNodes(in.fed, rows);
+            const std::size_t pn =
+                static_cast<std::size_t>(in.fed.points_per_node) * graph::kPointChannels;
+            for (std::size_t i = 0; i < ids.size(); ++i) {
+                NodeState& s = nodes_[ids[i]];
+                const auto r = static_cast<std::size_t>(rows[i]);
+                s.surfels = in.fed.node_surfels[r];
+                s.points.assign(in.fed.points.begin() + static_cast<std::ptrdiff_t>(r * pn),
+                                in.fed.points.begin() + static_cast<std::ptrdiff_t>((r + 1) * pn));
+                const auto g = in.fed.node_geometry.begin() +
+                               static_cast<std::ptrdiff_t>(r * graph::kNodeGeometrySize);
+                s.geometry.assign(g, g + graph::kNodeGeometrySize);
+                s.level.resize(static_cast<std::size_t>(layers) + 1);
+                s.level[0].assign(f.Row(i), f.Row(i) + f.dim);
+                changed_nodes.insert(ids[i]);
+            }
+        }
+        out.stats.node_features = static_cast<int>(ids.size());
+        out.stats.node_ms = MsSince(t);
+    }
+
+    // Level 0, edges: new ones and those touching a fed node.
+    std::set<SegmentPair> changed_edges;
+    {
+        const auto t = Clock::now();
+        std::vector<SegmentPair> keys;
+        std::vector<float> descriptors;
+        for (std::size_t k : edge_row) {
+            const SegmentPair& key = in.edges[k];
+            const bool fresh = edges_.count(key) == 0;
+            if (!fresh && changed_nodes.count(key.first) == 0 &&
+                changed_nodes.count(key.second) == 0) {
+                continue;
+            }
+            if (fresh) regather.insert(key.second);
+            keys.push_back(key);
+            const auto d = in.descriptors.begin() +
+                           static_cast<std::ptrdiff_t>(k * graph::kEdgeDescriptorSize);
+            descriptors.insert(descriptors.end(), d, d + graph::kEdgeDescriptorSize);
+        }
+        if (!keys.empty()) {
+            const FeatureRows f = model_->EncodeEdges(descriptors);
+            for (std::size_t i = 0; i < keys.size(); ++i) {
+                EdgeState& s = edges_[keys[i]];
+                const auto d = descriptors.begin() +
+                               static_cast<std::ptrdiff_t>(i * graph::kEdgeDescriptorSize);
+                s.descriptor.assign(d, d + graph::kEdgeDescriptorSize);
+                s.level.resize(static_cast<std::size_t>(layers) + 1);
+                s.level[0].assign(f.Row(i), f.Row(i) + f.dim);
+                changed_edges.insert(keys[i]);
+            }
+        }
+        out.stats.edge_features = static_cast<int>(keys.size());
+        out.stats.edge_ms = MsSince(t);
+    }
+
+    incoming_.clear();
+    std::map<SegmentId, std::vector<SegmentId>> outgoing;
+    for (const auto& [key, s] : edges_) {
+        incoming_[key.second].push_back(key.first);
+        outgoing[key.first].push_back(key.second);
+    }
+
+    // GNN layers: an edge is recomputed when its own features or an end's changed; a node when
+    // its features, an incoming edge's or (first layer) its set of incoming edges changed.
+    for (int l = 0; l < layers; ++l) {
+        const auto t = Clock::now();
+        std::set<SegmentPair> layer_edges = changed_edges;
+        for (SegmentId id : changed_nodes) {
+            for (SegmentId from : incoming_[id]) layer_edges.insert({from, id});
+            for (SegmentId to : outgoing[id]) layer_edges.insert({id, to});
+        }
+        std::set<SegmentId> layer_nodes = changed_nodes;
+        if (l == 0) layer_nodes.insert(regather.begin(), regather.end());
+        for (const auto& key : layer_edges) layer_nodes.insert(key.second);
+        RunLayer(l, Sorted(layer_nodes), Sorted(layer_edges));
+        out.stats.layer_nodes[static_cast<std::size_t>(l)] = static_cast<int>(layer_nodes.size());
+        out.stats.layer_edges[static_cast<std::size_t>(l)] = static_cast<int>(layer_edges.size());
+        out.stats.layer_ms[static_cast<std::size_t>(l)] = MsSince(t);
+        changed_nodes = std::move(layer_nodes);
+        changed_edges = std::move(layer_edges);
+    }
+
+    // Heads for what changed at the last layer.
+    {
+        const auto t = Clock::now();
+        FeatureRows nf{model_->config().node_dim, {}};
+        for (SegmentId id : changed_nodes) {
+            const auto& v = nodes_.at(id).level.back();
+            nf.data.insert(nf.data.end(), v.begin(), v.end());
+        }
+        FeatureRows ef{model_->config().edge_dim, {}};
+        for (const auto& key : changed_edges) {
+            const auto& v = edges_.at(key).level.back();
+            ef.data.insert(ef.data.end(), v.begin(), v.end());
+        }
+        out.class_probs = model_->ClassProbs(nf);
+        out.predicate_probs = model_->PredicateProbs(ef);
+        std::size_t i = 0;
+        for (SegmentId id : changed_nodes) {
+            const float* row = out.class_probs.data() + i++ * io::kNumClasses;
+            nodes_.at(id).class_probs.assign(row, row + io::kNumClasses);
+            out.nodes.push_back(id);
+        }
+        i = 0;
+        for (const auto& key : changed_edges) {
+            const float* row = out.predicate_probs.data() + i++ * io::kNumPredicates;
+            edges_.at(key).predicate_probs.assign(row, row + io::kNumPredicates);
+            out.edges.push_back(key);
+        }
+        out.stats.class_predictions = static_cast<int>(out.nodes.size());
+        out.stats.predicate_predictions = static_cast<int>(out.edges.size());
+        out.stats.heads_ms = MsSince(t);
+    }
+    out.stats.nodes = static_cast<int>(nodes_.size());
+    out.stats.edges = static_cast<int>(edges_.size());
+    out.stats.total_ms = MsSince(start);
+    return out;
+}
+
+void IncrementalPredictor::RunLayer(int l, const std::vector<SegmentId>& node_set,
+                                    const std::vector<SegmentPair>& edge_set) {
+    if (node_set.empty() && edge_set.empty()) return;
+    const auto level = static_cast<std::size_t>(l);
+    // The local graph: every edge whose new features are needed (its own, or as a message into
+    // a recomputed node) and every node those edges touch.
+    std::set<SegmentPair> needed(edge_set.begin(), edge_set.end());
+    for (SegmentId id : node_set) {
+        const auto in = incoming_.find(id);
+        if (in == incoming_.end()) continue;
+        for (SegmentId from : in->second) needed.insert({from, id});
+    }
+    std::map<SegmentId, int> local;
+    for (SegmentId id : node_set) local.emplace(id, 0);
+    for (const auto& [a, b] : needed) {
+        local.emplace(a, 0);
+        local.emplace(b, 0);
+    }
+    FeatureRows node{model_->config().node_dim, {}};
+    int row = 0;
+    for (auto& [id, index] : local) {
+        index = row++;
+        const auto& v = nodes_.at(id).level[level];
+        node.data.insert(node.data.end(), v.begin(), v.end());
+    }
+    FeatureRows edge{model_->config().edge_dim, {}};
+    std::vector<int> from, to;
+    for (const auto& key : needed) {
+        const auto& v = edges_.at(key).level[level];
+        edge.data.insert(edge.data.end(), v.begin(), v.end());
+        from.push_back(local.at(key.first));
+        to.push_back(local.at(key.second));
+    }
+    const auto [new_node, new_edge] = model_->Layer(l, node, edge, from, to);
+    for (SegmentId id : node_set) {
+        const float* r = new_node.Row(static_cast<std::size_t>(local.at(id)));
+        nodes_.at(id).level[level + 1].assign(r, r + new_node.dim);
+    }
+    std::size_t k = 0;
+    auto it = edge_set.begin();
+    for (const auto& key : needed) {
+        if (it != edge_set.end() && *it == key) {
+            const float* r = new_edge.Row(k);
+            edges_.at(key).level[level + 1].assign(r, r + new_edge.dim);
+            ++it;
+        }
+        ++k;
+    }
+}
+
+UpdateOutput IncrementalPredictor::Current() const {
+    UpdateOutput out;
+    for (const auto& [id, s] : nodes_) {
+        out.nodes.push_back(id);
+        out.class_probs.insert(out.class_probs.end(), s.class_probs.begin(), s.class_probs.end());
+    }
+    for (const auto& [key, s] : edges_) {
+        out.edges.push_back(key);
+        out.predicate_probs.insert(out.predicate_probs.end(), s.predicate_probs.begin(),
+                                   s.predicate_probs.end());
+    }
+    out.stats.nodes = static_cast<int>(nodes_.size());
+    out.stats.edges = static_cast<int>(edges_.size());
+    return out;
+}
+
+graph::GraphSample IncrementalPredictor::CachedGraph() const {
+    graph::GraphSample s;
+    s.points_per_node = points_per_node_;
+    std::map<SegmentId, int> index;
+    for (const auto& [id, n] : nodes_) {
+        index[id] = static_cast<int>(s.node_ids.size());
+        s.node_ids.push_back(id);
+        s.node_surfels.push_back(n.surfels);
+        s.points.insert(s.points.end(), n.points.begin(), n.points.end());
+        s.node_geometry.insert(s.node_geometry.end(), n.geometry.begin(), n.geometry.end());
+    }
+    for (const auto& [key, e] : edges_) {
+        s.edge_from.push_back(index.at(key.first));
+        s.edge_to.push_back(index.at(key.second));
+        s.edge_descriptor.insert(s.edge_descriptor.end(), e.descriptor.begin(), e.descriptor.end());
+    }
+    return s;
+}
+
+UpdateOutput IncrementalPredictor::Recompute() const {
+    const auto start = Clock::now();
+    const graph::GraphSample s = CachedGraph();
+    const Prediction p = model_->Predict(s);
+    UpdateOutput out;
+    out.nodes = s.node_ids;
+    out.class_probs = p.class_probs;
+    for (const auto& [key, e] : edges_) out.edges.push_back(key);
+    out.predicate_probs = p.predicate_probs;
+    const int layers = model_->config().layers;
+    out.stats.nodes = out.stats.node_features = out.stats.class_predictions =
+        static_cast<int>(s.nodes());
+    out.stats.edges = out.stats.edge_features = out.stats.predicate_predictions =
+        static_cast<int>(s.edges());
+    out.stats.layer_nodes.assign(static_cast<std::size_t>(layers), out.stats.nodes);
+    out.stats.layer_edges.assign(static_cast<std::size_t>(layers), out.stats.edges);
+    out.stats.layer_ms.assign(static_cast<std::size_t>(layers), 0.0);
+    out.stats.total_ms = MsSince(start);
+    return out;
+}
+
+}  // namespace sgf::gnn

@@ -1,0 +1,104 @@
+#pragma once
+/// Incremental inference with a per-layer feature cache (the paper's Fig. 3): level-0 features
+/// are computed only for the nodes an update feeds (and the edges touching them or new), each
+/// GNN layer recomputes the set of the level before widened by one hop, and everything else
+/// reuses cached features. Removed nodes and edges drop out of the cache; the nodes they touched
+/// are recomputed from the first GNN layer on. Free of LibTorch: it drives Model's pieces.
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "engine/core/ids.h"
+#include "engine/gnn/model.h"
+#include "engine/graph/graph_sample.h"
+#include "engine/graph/neighbour_graph.h"
+
+namespace sgf::gnn {
+
+/// The inputs of one update, copied off the reconstruction thread.
+struct UpdateInput {
+    std::uint64_t graph_version = 0;  ///< SceneGraph::version() when taken
+    int frame = 0;                    ///< frames processed when taken
+    std::vector<SegmentId> nodes;     ///< every node the network sees, ascending
+    /// Fresh samples (points, geometry) of the nodes to (re)encode: due, new, or changed by a
+    /// merge. Its edges are unused. Every node of `nodes` without cached features must be here.
+    graph::GraphSample fed;
+    std::vector<graph::SegmentPair> edges;  ///< directed (from, to), both ends in `nodes`
+    std::vector<float> descriptors;         ///< edges x kEdgeDescriptorSize, current values
+};
+
+/// What one update computed (the paper's supplementary runtime table), rows and milliseconds.
+struct UpdateStats {
+    int nodes = 0;                  ///< nodes of the graph after the update
+    int edges = 0;                  ///< directed edges of the graph after the update
+    int node_features = 0;          ///< level-0 node features computed (PointNet)
+    int edge_features = 0;          ///< level-0 edge features computed
+    std::vector<int> layer_nodes;   ///< per GNN layer, node features computed
+    std::vector<int> layer_edges;   ///< per GNN layer, edge features computed
+    int class_predictions = 0;      ///< nodes whose class distribution was recomputed
+    int predicate_predictions = 0;  ///< edges whose predicate distribution was recomputed
+    double node_ms = 0.0;           ///< level-0 node features
+    double edge_ms = 0.0;           ///< level-0 edge features
+    std::vector<double> layer_ms;   ///< per GNN layer
+    double heads_ms = 0.0;          ///< class and predicate heads
+    double total_ms = 0.0;          ///< the whole update, bookkeeping included
+};
+
+/// Distributions for a set of nodes and directed edges.
+struct UpdateOutput {
+    std::uint64_t graph_version = 0;
+    int frame = 0;
+    std::vector<SegmentId> nodes;
+    std::vector<float> class_probs;  ///< nodes x kNumClasses
+    std::vector<graph::SegmentPair> edges;
+    std::vector<float> predicate_probs;  ///< edges x kNumPredicates
+    UpdateStats stats;
+};
+
+/// The feature cache of one graph and the updates that maintain it.
+class IncrementalPredictor {
+public:
+    /// `model` must outlive the predictor.
+    explicit IncrementalPredictor(const Model& model);
+
+    /// Brings the cache to the graph of `in` and returns the distributions of the nodes and
+    /// edges whose outputs were recomputed (unchanged ones are not repeated).
+    UpdateOutput Update(const UpdateInput& in);
+    /// The cached distributions of every node and edge.
+    UpdateOutput Current() const;
+    /// The whole network run from scratch over the cached inputs of every node and edge (the
+    /// same graph state): what Current() must equal. Stats count everything as computed.
+    UpdateOutput Recompute() const;
+    /// The cached inputs as one GraphSample (nodes ascending, edges in key order).
+    graph::GraphSample CachedGraph() const;
+
+    std::size_t nodes() const { return nodes_.size(); }
+    std::size_t edges() const { return edges_.size(); }
+    void Clear();
+
+private:
+    struct NodeState {
+        int surfels = 0;
+        std::vector<float> points;              ///< points_per_node x kPointChannels, as fed
+        std::vector<float> geometry;            ///< kNodeGeometrySize, as fed
+        std::vector<std::vector<float>> level;  ///< layers + 1 feature vectors
+        std::vector<float> class_probs;
+    };
+    struct EdgeState {
+        std::vector<float> descriptor;          ///< as last encoded
+        std::vector<std::vector<float>> level;  ///< layers + 1 feature vectors
+        std::vector<float> predicate_probs;
+    };
+    /// Runs GNN layer `l` for `node_set` / `edge_set` (keys into the cache), storing level l+1.
+    void RunLayer(int l, const std::vector<SegmentId>& node_set,
+                  const std::vector<graph::SegmentPair>& edge_set);
+
+    const Model* model_;
+    int points_per_node_ = 0;
+    std::map<SegmentId, NodeState> nodes_;
+    std::map<graph::SegmentPair, EdgeState> edges_;
+    std::map<SegmentId, std::vector<SegmentId>> incoming_;  ///< to -> sources, ascending
+};
+
+}  // namespace sgf::gnn

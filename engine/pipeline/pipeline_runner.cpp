@@ -1,0 +1,288 @@
+#include "engine/pipeline/pipeline_runner.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "engine/graph/instances.h"
+#include "engine/graph/segment_properties.h"
+
+namespace sgf::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+template <std::size_t N>
+int Argmax(const std::array<float, N>& row) {
+    return static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
+}
+
+}  // namespace
+
+gnn::UpdateInput BuildUpdateInput(const Pipeline& pipe, const std::vector<SegmentId>& fed,
+                                  int points_per_node, std::uint64_t seed) {
+    const graph::SceneGraph& g = pipe.graph();
+    gnn::UpdateInput in;
+    in.graph_version = g.version();
+    in.frame = pipe.frames();
+    std::set<SegmentId> nodes;
+    for (const auto& [id, p] : g.nodes()) {
+        if (p.surfel_count >= g.params().min_surfels) nodes.insert(id);
+    }
+    in.nodes.assign(nodes.begin(), nodes.end());
+    std::vector<SegmentId> feed;
+    for (SegmentId id : fed) {
+        if (nodes.count(id) > 0) feed.push_back(id);
+    }
+    in.fed = graph::BuildNodeSamples(pipe.map(), g, feed, points_per_node, seed);
+    in.fed.frame = in.frame;
+    for (const auto& [a, b] : g.Edges()) {
+        if (nodes.count(a) == 0 || nodes.count(b) == 0) continue;
+        for (const auto& e : {graph::SegmentPair{a, b}, graph::SegmentPair{b, a}}) {
+            in.edges.push_back(e);
+            const graph::EdgeDescriptor d = g.Descriptor(e.first, e.second);
+            in.descriptors.insert(in.descriptors.end(), d.begin(), d.end());
+        }
+    }
+    return in;
+}
+
+PipelineRunner::PipelineRunner(PipelineParams params, const gnn::Model* model, OnlineParams online)
+    : params_(std::move(params)),
+      pipe_(params_),
+      model_(model),
+      online_(online),
+      fusion_(online.fusion) {
+    if (model_ == nullptr) return;
+    predictor_ = std::make_unique<gnn::IncrementalPredictor>(*model_);
+    if (!online_.sync) worker_ = std::thread([this] { Worker(); });
+}
+
+PipelineRunner::~PipelineRunner() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_all();
+    if (worker_.joinable()) worker_.join();
+}
+
+void PipelineRunner::Worker() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+        wake_.wait(lock, [this] { return stop_ || request_.has_value(); });
+        if (stop_) return;
+        const gnn::UpdateInput in = std::move(*request_);
+        request_.reset();
+        lock.unlock();
+        std::optional<gnn::UpdateOutput> out;
+        std::exception_ptr error;
+        try {
+            out = predictor_->Update(in);
+        } catch (...) {
+            error = std::current_exception();
+        }
+        lock.lock();
+        result_ = std::move(out);
+        if (error) error_ = error;
+        busy_ = false;
+        wake_.notify_all();
+    }
+}
+
+void PipelineRunner::WaitIdle() {
+    if (online_.sync || !worker_.joinable()) return;
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait(lock, [this] { return !busy_; });
+}
+
+StepResult PipelineRunner::Step(const RgbdFrame& frame) {
+    StepResult r = pipe_.Step(frame);
+    if (model_ == nullptr) return r;
+    const bool running = !online_.sync && [&] {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return busy_;
+    }();
+    for (const auto& [from, into] : r.graph.merged) {
+        fusion_.Merge(from, into);
+        force_feed_.insert(into);
+        if (running) stale_.insert({from, into});
+    }
+    if (running) stale_.insert(r.graph.removed.begin(), r.graph.removed.end());
+    CollectResult();
+    StartUpdate();
+    return r;
+}
+
+void PipelineRunner::Finish() {
+    if (model_ == nullptr) return;
+    WaitIdle();
+    CollectResult();
+    if (StartUpdate()) {
+        WaitIdle();
+        CollectResult();
+    }
+}
+
+void PipelineRunner::CollectResult() {
+    std::optional<gnn::UpdateOutput> out;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (error_) {
+            const std::exception_ptr e = error_;
+            error_ = nullptr;
+            std::rethrow_exception(e);
+        }
+        if (busy_ || !result_) return;
+        out = std::move(result_);
+        result_.reset();
+    }
+    GnnUpdateRecord record;
+    record.copy_ms = pending_copy_ms_;
+    MergeOutput(*out, record);
+    stale_.clear();
+}
+
+void PipelineRunner::MergeOutput(const gnn::UpdateOutput& out, GnnUpdateRecord record) {
+    const auto start = Clock::now();
+    const graph::SceneGraph& g = pipe_.graph();
+    // Merge only what still refers to the same graph: skip nodes merged or removed meanwhile.
+    const bool same_version = out.graph_version == g.version();
+    const auto valid = [&](SegmentId id) {
+        return same_version || (stale_.count(id) == 0 && g.Node(id) != nullptr);
+    };
+    for (std::size_t i = 0; i < out.nodes.size(); ++i) {
+        if (!valid(out.nodes[i])) {
+            ++record.discarded;
+            continue;
+        }
+        fusion_.AddNode(out.nodes[i], out.class_probs.data() + i * io::kNumClasses, out.frame);
+    }
+    for (std::size_t k = 0; k < out.edges.size(); ++k) {
+        if (!valid(out.edges[k].first) || !valid(out.edges[k].second)) {
+            ++record.discarded;
+            continue;
+        }
+        fusion_.AddEdge(out.edges[k], out.predicate_probs.data() + k * io::kNumPredicates,
+                        out.frame);
+    }
+    // The fused state follows the current graph.
+    std::set<SegmentId> nodes;
+    for (const auto& [id, p] : g.nodes()) {
+        if (p.surfel_count >= g.params().min_surfels) nodes.insert(id);
+    }
+    std::set<graph::SegmentPair> edges;
+    for (const auto& [a, b] : g.Edges()) {
+        edges.insert({a, b});
+        edges.insert({b, a});
+    }
+    fusion_.Retain(nodes, edges);
+    UpdateInstances();
+    record.frame = out.frame;
+    record.merged_at = pipe_.frames();
+    record.stats = out.stats;
+    record.merge_ms = MsSince(start);
+    updates_.push_back(record);
+}
+
+bool PipelineRunner::StartUpdate() {
+    if (!online_.sync) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (busy_ || result_) return false;
+    }
+    const auto start = Clock::now();
+    graph::SceneGraph& g = pipe_.graph();
+    std::set<SegmentId> fed(force_feed_.begin(), force_feed_.end());
+    for (SegmentId id : g.DueSegments()) fed.insert(id);
+    for (const auto& [id, p] : g.nodes()) {
+        if (p.surfel_count >= g.params().min_surfels && predictor_nodes_.count(id) == 0) {
+            fed.insert(id);
+        }
+    }
+    if (fed.empty() && g.version() == last_version_) return false;
+    gnn::UpdateInput in = BuildUpdateInput(pipe_, {fed.begin(), fed.end()}, model_->config().points,
+                                           online_.sample_seed);
+    g.MarkFed(in.fed.node_ids, g.frame());
+    predictor_nodes_ = {in.nodes.begin(), in.nodes.end()};
+    force_feed_.clear();
+    last_version_ = in.graph_version;
+    pending_copy_ms_ = MsSince(start);
+    if (online_.sync) {
+        GnnUpdateRecord record;
+        record.copy_ms = pending_copy_ms_;
+        MergeOutput(predictor_->Update(in), record);
+        return true;
+    }
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        request_ = std::move(in);
+        busy_ = true;
+    }
+    wake_.notify_all();
+    return true;
+}
+
+void PipelineRunner::UpdateInstances() {
+    std::vector<SegmentId> ids;
+    std::vector<int> top;
+    std::map<SegmentId, int> index;
+    for (const auto& [id, f] : fusion_.nodes()) {
+        index[id] = static_cast<int>(ids.size());
+        ids.push_back(id);
+        top.push_back(Argmax(f.probs));
+    }
+    std::vector<graph::SamePartEdge> same_part;
+    for (const auto& [key, f] : fusion_.edges()) {
+        const auto a = index.find(key.first), b = index.find(key.second);
+        if (a == index.end() || b == index.end()) continue;
+        same_part.push_back({a->second, b->second, f.probs[io::kSamePart]});
+    }
+    const std::vector<SegmentId> component =
+        graph::InstancesFromSamePart(ids, top, same_part, online_.predicate_threshold);
+    std::map<SegmentId, SegmentId> components;
+    std::map<SegmentId, int> surfels;
+    std::set<SegmentId> alive;
+    for (std::size_t i = 0; i < ids.size(); ++i) components[ids[i]] = component[i];
+    for (const auto& [id, p] : pipe_.graph().nodes()) {
+        alive.insert(id);
+        surfels[id] = p.surfel_count;
+    }
+    instance_ = tracker_.Assign(components, surfels, alive);
+}
+
+GraphPredictions PipelineRunner::Predictions() const {
+    GraphPredictions p;
+    if (model_ == nullptr) return p;
+    p.model_id = model_->id();
+    p.predicate_threshold = online_.predicate_threshold;
+    const graph::SceneGraph& g = pipe_.graph();
+    for (const auto& [id, f] : fusion_.nodes()) {
+        if (g.Node(id) == nullptr || instance_.count(id) == 0) continue;
+        p.node_probs[id] = f.probs;
+        p.node_weight[id] = f.weight;
+        p.instance[id] = instance_.at(id);
+    }
+    for (const auto& [key, f] : fusion_.edges()) {
+        if (p.node_probs.count(key.first) == 0 || p.node_probs.count(key.second) == 0) continue;
+        p.edge_probs[key] = f.probs;
+        p.edge_weight[key] = f.weight;
+    }
+    return p;
+}
+
+gnn::UpdateOutput PipelineRunner::RecomputeCached() {
+    WaitIdle();
+    CollectResult();
+    return predictor_ ? predictor_->Recompute() : gnn::UpdateOutput{};
+}
+
+gnn::UpdateOutput PipelineRunner::CachedOutputs() {
+    WaitIdle();
+    CollectResult();
+    return predictor_ ? predictor_->Current() : gnn::UpdateOutput{};
+}
+
+}  // namespace sgf::pipeline
