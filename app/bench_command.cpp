@@ -1,11 +1,17 @@
-// `sgfusion bench PATH --no-gnn [--json FILE]`: per-stage timing, throughput and memory of the
-// synchronous pipeline. Processing time excludes read/decode, which is reported on its own.
+// `sgfusion bench PATH [--no-gnn] [--json FILE] [--plot PNG]`: per-stage timing, throughput and
+// memory of the pipeline, and of the scene graph network's incremental updates (the paper's
+// supplementary runtime table and figure). Processing time excludes read/decode, which is
+// reported on its own. With the network, two passes: the online runner with its GNN thread,
+// unpinned (end-to-end frames per second), then everything inline on one pinned core, each
+// update compared with a full recompute of the same graph.
 #include <fmt/format.h>
 #include <sched.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdio>
+#include <optional>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -14,7 +20,9 @@
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
 #include "engine/io/image_io.h"
+#include "engine/io/plot.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/pipeline_runner.h"
 #include "engine/pipeline/sequence_run.h"
 
 namespace sgf::app {
@@ -25,7 +33,22 @@ struct BenchArgs {
     std::string json;
     io::SourceOptions source;
     PipelineOptions pipeline;
+    std::string model;
+    std::string plot;
+    int full_every = 1;
     bool pin = true;
+};
+
+/// Figures of the network passes.
+struct GnnBench {
+    std::vector<pipeline::GnnUpdateRecord> updates;  // pinned, inline pass
+    std::vector<double> full_ms;                     // full recompute, per compared update
+    std::vector<double> full_frames;
+    std::vector<double> compared_update_ms;          // the incremental update of those
+    int thread_frames = 0;
+    double thread_wall_s = 0.0;
+    std::size_t thread_updates = 0;
+    long long thread_discarded = 0;
 };
 
 // Peak resident set size (VmHWM), MiB; 0 when /proc is unavailable.
@@ -69,6 +92,91 @@ struct BenchReport {
     nlohmann::json json;
     std::string text;
 };
+
+double Mean(const std::vector<double>& v) {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+/// The network's part of the report: JSON and the paper's table as text.
+void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
+    std::vector<double> total, nodes, edges;
+    std::vector<double> count[5], ms[5];
+    for (const pipeline::GnnUpdateRecord& u : g.updates) {
+        const gnn::UpdateStats& s = u.stats;
+        total.push_back(s.total_ms);
+        nodes.push_back(s.nodes);
+        edges.push_back(s.edges);
+        count[0].push_back(s.node_features);
+        ms[0].push_back(s.node_ms);
+        count[1].push_back(s.edge_features);
+        ms[1].push_back(s.edge_ms);
+        for (std::size_t l = 0; l < 2 && l < s.layer_nodes.size(); ++l) {
+            count[2 + l].push_back(s.layer_nodes[l] + s.layer_edges[l]);
+            ms[2 + l].push_back(s.layer_ms[l]);
+        }
+        count[4].push_back(s.class_predictions + s.predicate_predictions);
+        ms[4].push_back(s.heads_ms);
+    }
+    // Steady state: the second half of the compared updates.
+    std::vector<double> ratio, steady;
+    for (std::size_t k = 0; k < g.full_ms.size(); ++k) {
+        if (g.compared_update_ms[k] <= 0.0) continue;
+        ratio.push_back(g.full_ms[k] / g.compared_update_ms[k]);
+        if (2 * k >= g.full_ms.size()) steady.push_back(ratio.back());
+    }
+    static const char* kRows[5] = {"node_features", "edge_features", "gnn_layer_1", "gnn_layer_2",
+                                   "predictions"};
+    nlohmann::json table = nlohmann::json::object();
+    std::string rows;
+    for (int r = 0; r < 5; ++r) {
+        table[kRows[r]] = {{"computed_mean", Mean(count[r])}, {"ms_mean", Mean(ms[r])}};
+        rows += fmt::format("  {:<20} {:>10.1f} {:>9.2f}\n", kRows[r], Mean(count[r]), Mean(ms[r]));
+    }
+    const double thread_fps =
+        g.thread_wall_s > 0.0 ? static_cast<double>(g.thread_frames) / g.thread_wall_s : 0.0;
+    (*json)["fps"] = thread_fps;
+    (*json)["gnn"] = {
+        {"updates", g.updates.size()},
+        {"graph_nodes_median", pipeline::Quantile(nodes, 0.5)},
+        {"graph_edges_median", pipeline::Quantile(edges, 0.5)},
+        {"update_median_ms", pipeline::Quantile(total, 0.5)},
+        {"update_p95_ms", pipeline::Quantile(total, 0.95)},
+        {"full_median_ms", pipeline::Quantile(g.full_ms, 0.5)},
+        {"full_vs_update_median", pipeline::Quantile(ratio, 0.5)},
+        {"full_vs_update_steady_median", pipeline::Quantile(steady, 0.5)},
+        {"per_update", table},
+        {"thread", {{"frames", g.thread_frames},
+                    {"wall_s", g.thread_wall_s},
+                    {"fps", thread_fps},
+                    {"updates", g.thread_updates},
+                    {"discarded_stale", g.thread_discarded}}}};
+    *text += fmt::format(
+        "network updates (inline, same core): {} updates, graph median {:.0f} nodes / {:.0f} "
+        "directed edges\n  {:<20} {:>10} {:>9}\n{}"
+        "  update total         median {:.2f} ms, p95 {:.2f} ms\n"
+        "  full recompute       median {:.2f} ms ({} compared; full / incremental median {:.1f}x,"
+        " steady state {:.1f}x)\n"
+        "end to end with the GNN thread: {:.1f} fps ({} frames in {:.1f} s, {} updates)\n",
+        g.updates.size(), pipeline::Quantile(nodes, 0.5), pipeline::Quantile(edges, 0.5),
+        "per update", "computed", "ms (mean)", rows, pipeline::Quantile(total, 0.5),
+        pipeline::Quantile(total, 0.95), pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(),
+        pipeline::Quantile(ratio, 0.5), pipeline::Quantile(steady, 0.5), thread_fps,
+        g.thread_frames, g.thread_wall_s, g.thread_updates);
+}
+
+/// Prediction time over the sequence (the paper's runtime figure).
+void WriteGnnPlot(const GnnBench& g, const std::string& path) {
+    io::PlotSeries inc{"incremental update", {}, {}, {31, 119, 180}};
+    for (const pipeline::GnnUpdateRecord& u : g.updates) {
+        inc.x.push_back(u.frame);
+        inc.y.push_back(u.stats.total_ms);
+    }
+    io::PlotSeries full{"full recompute", g.full_frames, g.full_ms, {214, 39, 40}};
+    io::WritePng(path, io::LinePlot("scene graph prediction time per update", "frame",
+                                      "milliseconds", {full, inc}));
+}
 
 BenchReport Report(const BenchArgs& args, const pipeline::Pipeline& pipe,
                    const pipeline::TimingLog& log, int cpu) {
@@ -122,24 +230,67 @@ BenchReport Report(const BenchArgs& args, const pipeline::Pipeline& pipe,
     return r;
 }
 
-int RunBench(const BenchArgs& args) {
-    if (!args.pipeline.no_gnn) {
-        throw UsageError("bench times reconstruction and graph only so far (use --no-gnn)");
-    }
-    const pipeline::PipelineParams params = MakePipelineParams(args.pipeline);
+/// Pass 1: the online runner with its GNN thread, unpinned, timed end to end (read included).
+void ThreadPass(const BenchArgs& args, const pipeline::PipelineParams& params,
+                const gnn::Model& model, GnnBench* g) {
     auto source = io::OpenFrameSource(args.path, args.source);
-    const int cpu = args.pin ? PinToCurrentCpu() : -1;
-
-    pipeline::Pipeline pipe(params);
+    pipeline::PipelineRunner runner(params, &model, pipeline::OnlineParams{});
+    const auto start = std::chrono::steady_clock::now();
     pipeline::SequenceRunResult run;
     {
         FrameProgress progress;
-        run = pipeline::RunSequence(*source, pipe, [&progress](std::size_t done, std::size_t n) {
-            progress.Show("bench", done, n);
+        run = pipeline::RunSequence(*source, runner, [&](std::size_t done, std::size_t n) {
+            progress.Show("bench (GNN thread)", done, n);
         });
     }
+    g->thread_wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    g->thread_frames = static_cast<int>(run.timings.size());
+    g->thread_updates = runner.updates().size();
+    for (const auto& u : runner.updates()) g->thread_discarded += u.discarded;
+}
+
+int RunBench(const BenchArgs& args) {
+    const pipeline::PipelineParams params = MakePipelineParams(args.pipeline);
+    auto source = io::OpenFrameSource(args.path, args.source);
+    std::optional<gnn::Model> model;
+    std::optional<GnnBench> gnn_bench;
+    if (!args.pipeline.no_gnn) {
+        model.emplace(LoadInferenceModel(args.model));
+        gnn_bench.emplace();
+        ThreadPass(args, params, *model, &*gnn_bench);
+    }
+    const int cpu = args.pin ? PinToCurrentCpu() : -1;
+
+    // The pinned pass: reconstruction stages, and each update next to a full recompute.
+    pipeline::OnlineParams online;
+    online.sync = true;
+    pipeline::PipelineRunner runner(params, model ? &*model : nullptr, online);
+    std::size_t seen = 0;
+    const auto compare = [&](pipeline::PipelineRunner& r) {
+        if (!gnn_bench || r.updates().size() == seen) return;
+        seen = r.updates().size();
+        if ((seen - 1) % static_cast<std::size_t>(args.full_every) != 0) return;
+        gnn_bench->full_ms.push_back(r.RecomputeCached().stats.total_ms);
+        gnn_bench->full_frames.push_back(r.updates().back().frame);
+        gnn_bench->compared_update_ms.push_back(r.updates().back().stats.total_ms);
+    };
+    pipeline::SequenceRunResult run;
+    {
+        FrameProgress progress;
+        run = pipeline::RunSequence(
+            *source, runner,
+            [&progress](std::size_t done, std::size_t n) { progress.Show("bench", done, n); },
+            compare);
+    }
     if (run.timings.size() == 0) throw InputError(args.path, std::nullopt, "no readable frames");
-    const BenchReport report = Report(args, pipe, run.timings, cpu);
+    BenchReport report = Report(args, runner.pipeline(), run.timings, cpu);
+    if (gnn_bench) {
+        gnn_bench->updates = runner.updates();
+        report.json["processing_fps"] = report.json["fps"];
+        AddGnnReport(*gnn_bench, &report.json, &report.text);
+        if (!args.plot.empty()) WriteGnnPlot(*gnn_bench, args.plot);
+    }
     if (!args.json.empty()) io::WriteFileAtomic(args.json, report.json.dump(2) + "\n");
     std::cout << report.text;
     return 0;
@@ -152,7 +303,16 @@ void RegisterBenchCommand(CLI::App& app, CommandRun& run) {
     CLI::App* cmd = app.add_subcommand(
         "bench", "Per-stage timing, throughput and memory of the pipeline over a sequence");
     cmd->add_option("PATH", args->path, "sequence folder or .sens file")->required();
-    AddPipelineOptions(*cmd, args->pipeline, "time reconstruction and graph layer only");
+    CLI::Option* no_gnn =
+        AddPipelineOptions(*cmd, args->pipeline, "time reconstruction and graph layer only");
+    cmd->add_option("--model", args->model, "model (X.pt or X.json; default: the shipped one)")
+        ->excludes(no_gnn);
+    cmd->add_option("--plot", args->plot, "write prediction time per update as a PNG plot")
+        ->excludes(no_gnn);
+    cmd->add_option("--full-every", args->full_every,
+                    "compare every N-th update with a full recompute (default 1)")
+        ->check(CLI::PositiveNumber)
+        ->excludes(no_gnn);
     cmd->add_option("--json", args->json, "also write the figures to this JSON file");
     cmd->add_flag("!--no-pin", args->pin, "do not pin the process to one CPU");
     AddSourceOptions(*cmd, args->source);

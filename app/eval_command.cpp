@@ -1,11 +1,16 @@
-// `sgfusion eval --data DIR [--model M] [--json FILE]`: scene-graph, semantic and panoptic
-// metrics of the network on generated scenes ("full" mode: one prediction on each final map);
-// `--segments`: segmentation quality of the pipeline's surfel segments (engine/eval).
+// `sgfusion eval --data DIR [--model M] [--json FILE] [--modes LIST]`: scene-graph, semantic and
+// panoptic metrics of the network on generated scenes, in the paper's modes: "full" (one
+// prediction on each final map), "incremental" (the online runner, inline for a reproducible
+// score, with fusion, scored on the final graph), "incremental_no_fusion" (latest prediction
+// only) and "incremental_no_same_part" (the incremental run with every segment its own
+// instance: the panoptic ablation); `--segments`: segmentation quality of the surfel segments.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <iostream>
 
 #include "app/command.h"
@@ -16,6 +21,7 @@
 #include "engine/gnn/model.h"
 #include "engine/io/image_io.h"
 #include "engine/io/plot.h"
+#include "engine/pipeline/online_eval.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/sequence_run.h"
 #include "engine/pipeline/training_data.h"
@@ -32,6 +38,7 @@ struct EvalArgs {
     std::string cache;
     std::string confusion;
     double edge_keep = 1.0;
+    std::vector<std::string> modes = {"full", "incremental", "incremental_no_fusion"};
     io::SourceOptions source;
     eval::GtSurfaceParams gt;
     eval::SegmentQualityParams quality;
@@ -97,6 +104,54 @@ void PrintGraphMetrics(const std::string& mode, const eval::GraphMetrics& m) {
     }
 }
 
+/// Scores every scene in every requested mode.
+struct ModeScores {
+    std::map<std::string, eval::GraphMetricCounts> counts;
+    nlohmann::json per_scene = nlohmann::json::array();
+};
+
+void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model& model,
+                const std::string& cache, ModeScores* scores) {
+    const auto want = [&](const std::string& m) {
+        return std::find(args.modes.begin(), args.modes.end(), m) != args.modes.end();
+    };
+    nlohmann::json entry = {{"scene", std::filesystem::path(scene).filename().string()}};
+    const auto add = [&](const std::string& mode, const eval::GraphMetricCounts& c) {
+        scores->counts[mode].Add(c);
+        entry[mode] = nlohmann::json::parse(eval::GraphMetricsJson(eval::Finish(c)));
+    };
+    if (want("full")) {
+        pipeline::ExtractParams extract;
+        extract.fractions = {1.0};
+        const auto graphs = pipeline::LoadOrExtractTrainingGraphs(
+            scene, cache, pipeline::PipelineParams{}, extract);
+        const graph::GraphSample final_graph =
+            args.edge_keep < 1.0 ? graph::SubsampleEdges(graphs.back(), args.edge_keep, 17)
+                                 : graphs.back();
+        add("full", eval::ScoreGraph(final_graph, model.Predict(final_graph)));
+    }
+    for (const bool fusion : {true, false}) {
+        const std::string mode = fusion ? "incremental" : "incremental_no_fusion";
+        if (!want(mode) && !(fusion && want("incremental_no_same_part"))) continue;
+        pipeline::OnlineParams online;
+        online.sync = true;
+        online.fusion.enabled = fusion;
+        const pipeline::OnlineSceneResult r =
+            pipeline::RunOnlineScene(scene, pipeline::PipelineParams{}, model, online);
+        if (want(mode)) add(mode, eval::ScoreGraph(r.sample, r.prediction));
+        if (fusion && want("incremental_no_same_part")) {
+            eval::GraphMetricParams alone;
+            alone.same_part_threshold = 2.0f;  // no edge joins two segments
+            add("incremental_no_same_part", eval::ScoreGraph(r.sample, r.prediction, alone));
+        }
+        if (fusion) {
+            entry["updates"] = r.updates;
+            entry["unpredicted_nodes"] = r.unpredicted_nodes;
+        }
+    }
+    scores->per_scene.push_back(entry);
+}
+
 int RunGraphEval(const EvalArgs& args) {
     const std::string model_path = args.model.empty() ? DefaultModelPath() : args.model;
     const gnn::Model model = LoadInferenceModel(model_path);
@@ -104,52 +159,43 @@ int RunGraphEval(const EvalArgs& args) {
     const std::string cache = args.cache.empty()
                                   ? (std::filesystem::path(args.data) / "graph-cache").string()
                                   : args.cache;
-    pipeline::ExtractParams extract;
-    extract.fractions = {1.0};
-    eval::GraphMetricCounts counts;
-    nlohmann::json per_scene = nlohmann::json::array();
+    ModeScores scores;
     {
         FrameProgress progress;
         for (std::size_t k = 0; k < scenes.size(); ++k) {
             progress.ShowText(fmt::format("eval: scene {}/{}", k + 1, scenes.size()));
-            const auto graphs = pipeline::LoadOrExtractTrainingGraphs(
-                scenes[k], cache, pipeline::PipelineParams{}, extract);
-            const graph::GraphSample final_graph =
-                args.edge_keep < 1.0 ? graph::SubsampleEdges(graphs.back(), args.edge_keep, 17)
-                                     : graphs.back();
-            const eval::GraphMetricCounts c =
-                eval::ScoreGraph(final_graph, model.Predict(final_graph));
-            counts.Add(c);
-            nlohmann::json entry = nlohmann::json::parse(eval::GraphMetricsJson(eval::Finish(c)));
-            entry["scene"] = std::filesystem::path(scenes[k]).filename().string();
-            per_scene.push_back(entry);
+            ScoreScene(args, scenes[k], model, cache, &scores);
         }
     }
-    const eval::GraphMetrics all = eval::Finish(counts);
     std::cout << fmt::format("model {} ({}){}\n", model.id(), model_path,
                              args.edge_keep < 1.0
-                                 ? fmt::format(", {:.0f}% of edges", 100 * args.edge_keep)
+                                 ? fmt::format(", {:.0f}% of edges (full mode)", 100 * args.edge_keep)
                                  : std::string());
-    PrintGraphMetrics("full", all);
+    nlohmann::json modes = nlohmann::json::object();
+    for (const std::string& mode : args.modes) {
+        const eval::GraphMetrics m = eval::Finish(scores.counts[mode]);
+        PrintGraphMetrics(mode, m);
+        modes[mode] = nlohmann::json::parse(eval::GraphMetricsJson(m));
+    }
     std::string confusion = args.confusion;
     if (confusion.empty() && !args.json_path.empty()) {
         confusion =
             std::filesystem::path(args.json_path).replace_extension(".confusion.png").string();
     }
     if (!confusion.empty()) {
+        const std::string mode = args.modes.front();
         std::vector<std::string> names(io::kClassNames.begin(), io::kClassNames.end());
-        io::WritePng(confusion,
-                     io::ConfusionMatrixImage("segment classes, mode full (" + model.id() + ")",
-                                              counts.confusion, names));
-        std::cout << "wrote " << confusion << "\n";
+        io::WritePng(confusion, io::ConfusionMatrixImage(
+                                    "segment classes, mode " + mode + " (" + model.id() + ")",
+                                    scores.counts[mode].confusion, names));
+        std::cout << "wrote " << confusion << " (mode " << mode << ")\n";
     }
     if (!args.json_path.empty()) {
-        const nlohmann::json j = {
-            {"model", model.id()},
-            {"data", args.data},
-            {"edge_keep", args.edge_keep},
-            {"modes", {{"full", nlohmann::json::parse(eval::GraphMetricsJson(all))}}},
-            {"scenes", per_scene}};
+        const nlohmann::json j = {{"model", model.id()},
+                                  {"data", args.data},
+                                  {"edge_keep", args.edge_keep},
+                                  {"modes", modes},
+                                  {"scenes", scores.per_scene}};
         io::WriteFileAtomic(args.json_path, j.dump(2) + "\n");
     }
     return 0;
@@ -195,6 +241,12 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--edge-keep", args->edge_keep,
                     "keep this share of neighbour edges (the paper's 50% ablation)")
         ->check(CLI::Range(0.01, 1.0));
+    cmd->add_option("--modes", args->modes,
+                    "modes to score: full incremental incremental_no_fusion "
+                    "incremental_no_same_part (default: the first three)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"full", "incremental", "incremental_no_fusion",
+                               "incremental_no_same_part"}));
     cmd->add_option("--cache", args->cache, "graph cache folder (default DATA/graph-cache)");
     cmd->add_option("--confusion", args->confusion, "confusion-matrix PNG (default beside --json)");
     cmd->add_option("--json", args->json_path, "also write the metrics as JSON to this file");

@@ -1,8 +1,11 @@
-// `sgfusion run PATH --out DIR [--model M | --no-gnn]`: the pipeline over a whole sequence,
-// writing the segmented map (segments.ply), the scene graph with the network's class and
-// predicate distributions (graph.json) and stage times (timing.json).
+// `sgfusion run PATH --out DIR [--model M | --no-gnn] [--sync] [--graph-every K]`: the online
+// pipeline over a whole sequence (reconstruction here, the network in its own thread on a
+// feature cache, predictions fused over time), writing the segmented map (segments.ply), the
+// scene graph with fused class and predicate distributions and instances (graph.json), stage
+// and prediction times (timing.json) and the export set.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +18,7 @@
 #include "engine/export/export_set.h"
 #include "engine/gnn/model.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/pipeline_runner.h"
 #include "engine/pipeline/run_outputs.h"
 #include "engine/pipeline/sequence_run.h"
 
@@ -27,8 +31,36 @@ struct RunArgs {
     std::string model;
     io::SourceOptions source;
     PipelineOptions pipeline;
-    bool sync = false;  // the only mode so far: the threaded runner is a later issue
+    bool sync = false;
+    bool no_fusion = false;
+    float weight_cap = 100.0f;
+    bool history = false;
+    int graph_every = 0;
 };
+
+/// timing.json: the stage times plus the prediction updates' figures.
+std::string TimingJson(const pipeline::SequenceRunResult& run,
+                       const pipeline::PipelineRunner& runner) {
+    nlohmann::json j = nlohmann::json::parse(run.timings.ToJson());
+    if (runner.has_model()) {
+        std::vector<double> total, copy, merge;
+        long long discarded = 0;
+        for (const pipeline::GnnUpdateRecord& u : runner.updates()) {
+            total.push_back(u.stats.total_ms);
+            copy.push_back(u.copy_ms);
+            merge.push_back(u.merge_ms);
+            discarded += u.discarded;
+        }
+        j["gnn"] = {{"mode", runner.online().sync ? "sync" : "thread"},
+                    {"updates", runner.updates().size()},
+                    {"update_median_ms", pipeline::Quantile(total, 0.5)},
+                    {"update_p95_ms", pipeline::Quantile(total, 0.95)},
+                    {"copy_median_ms", pipeline::Quantile(copy, 0.5)},
+                    {"merge_median_ms", pipeline::Quantile(merge, 0.5)},
+                    {"discarded_stale", discarded}};
+    }
+    return j.dump(2) + "\n";
+}
 
 std::vector<std::uint8_t> Bytes(const std::string& text) { return {text.begin(), text.end()}; }
 
@@ -43,27 +75,47 @@ int RunRun(const RunArgs& args) {
         model.emplace(LoadInferenceModel(args.model));
     }
 
-    pipeline::Pipeline pipe(params);
+    pipeline::OnlineParams online;
+    online.sync = args.sync;
+    online.fusion.enabled = !args.no_fusion;
+    online.fusion.weight_cap = args.weight_cap;
+    online.history = args.history;
+    pipeline::PipelineRunner runner(params, model ? &*model : nullptr, online);
+    const pipeline::Pipeline& pipe = runner.pipeline();
+    const std::filesystem::path dir(args.out);
+    const std::string scan_id = pipeline::ScanIdFromPath(args.path);
+
+    // --graph-every K: the graph as it stands after every K-th processed frame.
+    int processed = 0;
+    const auto every = [&](pipeline::PipelineRunner& r) {
+        if (args.graph_every <= 0 || ++processed % args.graph_every != 0) return;
+        const pipeline::GraphPredictions p = r.Predictions();
+        const std::string name = fmt::format("graph_{:06d}.json", r.pipeline().frames());
+        pipeline::WriteFilesAtomic(
+            {{(dir / "graphs" / name).string(),
+              Bytes(pipeline::GraphJson(r.pipeline().graph(), params, scan_id,
+                                        r.pipeline().frames(), 1, model ? &p : nullptr))}});
+    };
+    if (args.graph_every > 0) std::filesystem::create_directories(dir / "graphs");
+
     pipeline::SequenceRunResult run;
     {
         FrameProgress progress;
-        run = pipeline::RunSequence(*source, pipe, [&progress](std::size_t done, std::size_t n) {
-            progress.Show("run", done, n);
-        });
+        run = pipeline::RunSequence(
+            *source, runner,
+            [&progress](std::size_t done, std::size_t n) { progress.Show("run", done, n); },
+            every);
     }
     if (run.timings.size() == 0) throw InputError(args.path, std::nullopt, "no readable frames");
 
-    const std::filesystem::path dir(args.out);
-    const std::string scan_id = pipeline::ScanIdFromPath(args.path);
-    // Until the online GNN thread lands, the network predicts once on the final graph.
     std::optional<pipeline::GraphPredictions> predictions;
-    if (model) predictions = pipeline::PredictGraph(pipe.map(), pipe.graph(), *model);
+    if (model) predictions = runner.Predictions();
     pipeline::WriteFilesAtomic({
         {(dir / "segments.ply").string(), pipeline::SegmentsPly(pipe.map())},
         {(dir / "graph.json").string(),
          Bytes(pipeline::GraphJson(pipe.graph(), params, scan_id, pipe.frames(), 1,
                                    predictions ? &*predictions : nullptr))},
-        {(dir / "timing.json").string(), Bytes(run.timings.ToJson())},
+        {(dir / "timing.json").string(), Bytes(TimingJson(run, runner))},
     });
 
     const pipeline::StageSummary total = run.timings.Summary(pipeline::kStageNames.size() - 1);
@@ -94,7 +146,20 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
         *cmd, args->pipeline, "reconstruction, segments and neighbour graph only (no predictions)");
     cmd->add_option("--model", args->model, "model (X.pt or X.json; default: the shipped one)")
         ->excludes(no_gnn);
-    cmd->add_flag("--sync", args->sync, "process synchronously on one thread (the default now)");
+    cmd->add_flag("--sync", args->sync,
+                  "predict inline on the reconstruction thread (deterministic output)")
+        ->excludes(no_gnn);
+    cmd->add_flag("--no-fusion", args->no_fusion,
+                  "keep only each node's and edge's latest prediction (no running average)")
+        ->excludes(no_gnn);
+    cmd->add_option("--fusion-cap", args->weight_cap, "fusion weight cap w_max")
+        ->check(CLI::PositiveNumber)
+        ->excludes(no_gnn);
+    cmd->add_flag("--history", args->history,
+                  "graph.json lists every segment's fused class after each update");
+    cmd->add_option("--graph-every", args->graph_every,
+                    "also write graphs/graph_NNNNNN.json after every K-th frame (K > 0)")
+        ->check(CLI::PositiveNumber);
     AddSourceOptions(*cmd, args->source);
     cmd->callback([args, &run] { run = [args] { return RunRun(*args); }; });
 }

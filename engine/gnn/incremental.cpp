@@ -218,51 +218,67 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
 
 void IncrementalPredictor::RunLayer(int l, const std::vector<SegmentId>& node_set,
                                     const std::vector<SegmentPair>& edge_set) {
-    if (node_set.empty() && edge_set.empty()) return;
     const auto level = static_cast<std::size_t>(l);
-    // The local graph: every edge whose new features are needed (its own, or as a message into
-    // a recomputed node) and every node those edges touch.
-    std::set<SegmentPair> needed(edge_set.begin(), edge_set.end());
-    for (SegmentId id : node_set) {
-        const auto in = incoming_.find(id);
-        if (in == incoming_.end()) continue;
-        for (SegmentId from : in->second) needed.insert({from, id});
-    }
-    std::map<SegmentId, int> local;
-    for (SegmentId id : node_set) local.emplace(id, 0);
-    for (const auto& [a, b] : needed) {
-        local.emplace(a, 0);
-        local.emplace(b, 0);
-    }
-    FeatureRows node{model_->config().node_dim, {}};
-    int row = 0;
-    for (auto& [id, index] : local) {
-        index = row++;
-        const auto& v = nodes_.at(id).level[level];
-        node.data.insert(node.data.end(), v.begin(), v.end());
-    }
-    FeatureRows edge{model_->config().edge_dim, {}};
-    std::vector<int> from, to;
-    for (const auto& key : needed) {
-        const auto& v = edges_.at(key).level[level];
-        edge.data.insert(edge.data.end(), v.begin(), v.end());
-        from.push_back(local.at(key.first));
-        to.push_back(local.at(key.second));
-    }
-    const auto [new_node, new_edge] = model_->Layer(l, node, edge, from, to);
-    for (SegmentId id : node_set) {
-        const float* r = new_node.Row(static_cast<std::size_t>(local.at(id)));
-        nodes_.at(id).level[level + 1].assign(r, r + new_node.dim);
-    }
-    std::size_t k = 0;
-    auto it = edge_set.begin();
-    for (const auto& key : needed) {
-        if (it != edge_set.end() && *it == key) {
-            const float* r = new_edge.Row(k);
-            edges_.at(key).level[level + 1].assign(r, r + new_edge.dim);
-            ++it;
+    const auto gather = [&](const std::map<SegmentId, int>& rows) {
+        FeatureRows f{model_->config().node_dim, {}};
+        for (const auto& [id, row] : rows) {
+            const auto& v = nodes_.at(id).level[level];
+            f.data.insert(f.data.end(), v.begin(), v.end());
         }
-        ++k;
+        return f;
+    };
+    const auto number = [](std::map<SegmentId, int>* rows) {
+        int row = 0;
+        for (auto& [id, index] : *rows) index = row++;
+    };
+    // Edge half for the edges whose inputs changed.
+    if (!edge_set.empty()) {
+        std::map<SegmentId, int> rows;
+        for (const auto& [a, b] : edge_set) {
+            rows.emplace(a, 0);
+            rows.emplace(b, 0);
+        }
+        number(&rows);
+        FeatureRows edge{model_->config().edge_dim, {}};
+        std::vector<int> from, to;
+        for (const auto& key : edge_set) {
+            const auto& v = edges_.at(key).level[level];
+            edge.data.insert(edge.data.end(), v.begin(), v.end());
+            from.push_back(rows.at(key.first));
+            to.push_back(rows.at(key.second));
+        }
+        const FeatureRows out = model_->LayerEdges(l, gather(rows), edge, from, to);
+        for (std::size_t k = 0; k < edge_set.size(); ++k) {
+            edges_.at(edge_set[k]).level[level + 1].assign(out.Row(k), out.Row(k) + out.dim);
+        }
+    }
+    // Node half: messages of all incoming edges (new features, now all current in the cache).
+    if (!node_set.empty()) {
+        std::map<SegmentId, int> rows;
+        for (SegmentId id : node_set) rows.emplace(id, 0);
+        std::vector<SegmentPair> incoming;
+        for (SegmentId id : node_set) {
+            const auto in = incoming_.find(id);
+            if (in == incoming_.end()) continue;
+            for (SegmentId from : in->second) {
+                incoming.push_back({from, id});
+                rows.emplace(from, 0);
+            }
+        }
+        number(&rows);
+        FeatureRows edge{model_->config().edge_dim, {}};
+        std::vector<int> from, to;
+        for (const auto& key : incoming) {
+            const auto& v = edges_.at(key).level[level + 1];
+            edge.data.insert(edge.data.end(), v.begin(), v.end());
+            from.push_back(rows.at(key.first));
+            to.push_back(rows.at(key.second));
+        }
+        const FeatureRows out = model_->LayerNodes(l, gather(rows), edge, from, to);
+        for (SegmentId id : node_set) {
+            const float* r = out.Row(static_cast<std::size_t>(rows.at(id)));
+            nodes_.at(id).level[level + 1].assign(r, r + out.dim);
+        }
     }
 }
 

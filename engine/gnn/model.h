@@ -64,12 +64,16 @@ public:
     FeatureRows EncodeNodes(const graph::GraphSample& sample, const std::vector<int>& nodes) const;
     /// Level-0 edge features of `descriptors` (count x graph::kEdgeDescriptorSize).
     FeatureRows EncodeEdges(const std::vector<float>& descriptors) const;
-    /// GNN layer `layer` (0-based) over a graph given by the previous level's features of its
-    /// nodes and directed edges (`from`/`to`: row indices into `node`). Applies the network's
-    /// between-layer ReLU to the inputs when `layer` > 0. Returns the new node and edge features.
-    std::pair<FeatureRows, FeatureRows> Layer(int layer, const FeatureRows& node,
-                                              const FeatureRows& edge, const std::vector<int>& from,
-                                              const std::vector<int>& to) const;
+    /// GNN layer `layer` (0-based), edge half: the new features of the edges `from` -> `to`
+    /// (row indices into `node`) from the previous level's features of their ends and their
+    /// own. Applies the network's between-layer ReLU to the inputs when `layer` > 0.
+    FeatureRows LayerEdges(int layer, const FeatureRows& node, const FeatureRows& edge,
+                           const std::vector<int>& from, const std::vector<int>& to) const;
+    /// GNN layer `layer`, node half: the new features of every row of `node` (previous level)
+    /// from the messages of the edges `from` -> `to` given with their new features. A row's
+    /// result is right only when all its incoming edges are given.
+    FeatureRows LayerNodes(int layer, const FeatureRows& node, const FeatureRows& new_edge,
+                           const std::vector<int>& from, const std::vector<int>& to) const;
     /// Class probabilities (rows x kNumClasses) of last-level node features.
     std::vector<float> ClassProbs(const FeatureRows& node) const;
     /// Predicate probabilities (rows x kNumPredicates) of last-level edge features.

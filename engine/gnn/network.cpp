@@ -71,6 +71,13 @@ public:
                                                     const torch::Tensor& edge,
                                                     const torch::Tensor& from,
                                                     const torch::Tensor& to);
+    /// The edge half: new edge features from both ends and the old edge features.
+    torch::Tensor UpdateEdges(const torch::Tensor& node, const torch::Tensor& edge,
+                              const torch::Tensor& from, const torch::Tensor& to);
+    /// The node half: new node features from the attention-weighted messages of the incoming
+    /// edges (their new features). Rows without incoming edges get a zero message.
+    torch::Tensor UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
+                              const torch::Tensor& from, const torch::Tensor& to);
 
 private:
     torch::Tensor Messages(const torch::Tensor& node, const torch::Tensor& edge,
@@ -294,15 +301,24 @@ torch::Tensor GnnLayerImpl::Messages(const torch::Tensor& node, const torch::Ten
     return {};
 }
 
+torch::Tensor GnnLayerImpl::UpdateEdges(const torch::Tensor& node, const torch::Tensor& edge,
+                                        const torch::Tensor& from, const torch::Tensor& to) {
+    return edge_mlp_->forward(
+        torch::cat({node.index_select(0, from), edge, node.index_select(0, to)}, -1));
+}
+
+torch::Tensor GnnLayerImpl::UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
+                                        const torch::Tensor& from, const torch::Tensor& to) {
+    const torch::Tensor message = Messages(node, new_edge, from, to);
+    return node_mlp_->forward(torch::cat({node, message}, -1));
+}
+
 std::pair<torch::Tensor, torch::Tensor> GnnLayerImpl::forward(const torch::Tensor& node,
                                                               const torch::Tensor& edge,
                                                               const torch::Tensor& from,
                                                               const torch::Tensor& to) {
-    const torch::Tensor new_edge = edge_mlp_->forward(
-        torch::cat({node.index_select(0, from), edge, node.index_select(0, to)}, -1));
-    const torch::Tensor message = Messages(node, new_edge, from, to);
-    const torch::Tensor new_node = node_mlp_->forward(torch::cat({node, message}, -1));
-    return {new_node, new_edge};
+    const torch::Tensor new_edge = UpdateEdges(node, edge, from, to);
+    return {UpdateNodes(node, new_edge, from, to), new_edge};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -615,6 +631,7 @@ Prediction Model::Predict(const graph::GraphSample& sample) const {
     p.nodes = sample.nodes();
     p.edges = sample.edges();
     if (p.nodes == 0) return p;
+    SilenceTorchWarnings();
     torch::NoGradGuard no_grad;
     impl_->net->eval();
     const GraphTensors g = ToTensors(sample, impl_->config);
@@ -654,6 +671,7 @@ torch::Tensor IndexTensor(const std::vector<int>& v) {
 
 FeatureRows Model::EncodeNodes(const graph::GraphSample& sample,
                                const std::vector<int>& nodes) const {
+    SilenceTorchWarnings();  // the handler is per thread: the GNN worker calls these
     torch::NoGradGuard no_grad;
     impl_->net->eval();
     const auto n = static_cast<std::int64_t>(sample.nodes());
@@ -666,6 +684,7 @@ FeatureRows Model::EncodeNodes(const graph::GraphSample& sample,
 }
 
 FeatureRows Model::EncodeEdges(const std::vector<float>& descriptors) const {
+    SilenceTorchWarnings();  // the handler is per thread: the GNN worker calls these
     torch::NoGradGuard no_grad;
     impl_->net->eval();
     const auto e = static_cast<std::int64_t>(descriptors.size() / graph::kEdgeDescriptorSize);
@@ -674,12 +693,12 @@ FeatureRows Model::EncodeEdges(const std::vector<float>& descriptors) const {
         const_cast<float*>(descriptors.data()), {e, graph::kEdgeDescriptorSize}, torch::kFloat32)));
 }
 
-std::pair<FeatureRows, FeatureRows> Model::Layer(int layer, const FeatureRows& node,
-                                                 const FeatureRows& edge,
-                                                 const std::vector<int>& from,
-                                                 const std::vector<int>& to) const {
+FeatureRows Model::LayerEdges(int layer, const FeatureRows& node, const FeatureRows& edge,
+                              const std::vector<int>& from, const std::vector<int>& to) const {
     SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
     SGF_ASSERT(from.size() == to.size() && from.size() == edge.rows());
+    if (edge.rows() == 0) return FeatureRows{impl_->config.edge_dim, {}};
+    SilenceTorchWarnings();  // the handler is per thread: the GNN worker calls these
     torch::NoGradGuard no_grad;
     impl_->net->eval();
     torch::Tensor n = ToTensor(node), e = ToTensor(edge);
@@ -687,13 +706,27 @@ std::pair<FeatureRows, FeatureRows> Model::Layer(int layer, const FeatureRows& n
         n = torch::relu(n);
         e = torch::relu(e);
     }
-    const auto [new_node, new_edge] =
-        impl_->net->layer(layer)->forward(n, e, IndexTensor(from), IndexTensor(to));
-    return {ToRows(new_node), ToRows(new_edge)};
+    return ToRows(impl_->net->layer(layer)->UpdateEdges(n, e, IndexTensor(from), IndexTensor(to)));
+}
+
+FeatureRows Model::LayerNodes(int layer, const FeatureRows& node, const FeatureRows& new_edge,
+                              const std::vector<int>& from, const std::vector<int>& to) const {
+    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
+    SGF_ASSERT(from.size() == to.size() && from.size() == new_edge.rows());
+    if (node.rows() == 0) return FeatureRows{impl_->config.node_dim, {}};
+    SilenceTorchWarnings();
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    torch::Tensor n = ToTensor(node);
+    if (layer > 0) n = torch::relu(n);
+    torch::Tensor e = ToTensor(new_edge);
+    if (new_edge.rows() == 0) e = torch::zeros({0, impl_->config.edge_dim});
+    return ToRows(impl_->net->layer(layer)->UpdateNodes(n, e, IndexTensor(from), IndexTensor(to)));
 }
 
 std::vector<float> Model::ClassProbs(const FeatureRows& node) const {
     if (node.rows() == 0) return {};
+    SilenceTorchWarnings();  // the handler is per thread: the GNN worker calls these
     torch::NoGradGuard no_grad;
     impl_->net->eval();
     return ToVector(impl_->net->ClassHead(ToTensor(node)).exp());
@@ -701,6 +734,7 @@ std::vector<float> Model::ClassProbs(const FeatureRows& node) const {
 
 std::vector<float> Model::PredicateProbs(const FeatureRows& edge) const {
     if (edge.rows() == 0) return {};
+    SilenceTorchWarnings();  // the handler is per thread: the GNN worker calls these
     torch::NoGradGuard no_grad;
     impl_->net->eval();
     return ToVector(torch::sigmoid(impl_->net->PredicateHead(ToTensor(edge))));

@@ -1,5 +1,6 @@
 sgf_add_module(pipeline
     SOURCES
+        online_eval.cpp
         pipeline.cpp
         pipeline_params.cpp
         pipeline_runner.cpp

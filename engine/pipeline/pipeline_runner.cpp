@@ -160,6 +160,12 @@ void PipelineRunner::MergeOutput(const gnn::UpdateOutput& out, GnnUpdateRecord r
             continue;
         }
         fusion_.AddNode(out.nodes[i], out.class_probs.data() + i * io::kNumClasses, out.frame);
+        if (online_.history) {
+            const graph::FusedClasses& f = fusion_.nodes().at(out.nodes[i]);
+            const int top = Argmax(f.probs);
+            history_[out.nodes[i]].push_back({out.frame, top,
+                                              f.probs[static_cast<std::size_t>(top)], f.weight});
+        }
     }
     for (std::size_t k = 0; k < out.edges.size(); ++k) {
         if (!valid(out.edges[k].first) || !valid(out.edges[k].second)) {
@@ -264,6 +270,8 @@ GraphPredictions PipelineRunner::Predictions() const {
         p.node_probs[id] = f.probs;
         p.node_weight[id] = f.weight;
         p.instance[id] = instance_.at(id);
+        p.node_last_frame[id] = f.last_frame;
+        if (const auto h = history_.find(id); h != history_.end()) p.history[id] = h->second;
     }
     for (const auto& [key, f] : fusion_.edges()) {
         if (p.node_probs.count(key.first) == 0 || p.node_probs.count(key.second) == 0) continue;

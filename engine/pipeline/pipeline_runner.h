@@ -35,6 +35,7 @@ struct OnlineParams {
     graph::FusionParams fusion;  ///< temporal fusion (enabled, weight cap)
     float predicate_threshold = 0.5f;
     std::uint64_t sample_seed = 7;  ///< point sampling (as PredictGraph)
+    bool history = false;           ///< record every node's fused class after each update
 };
 
 /// One prediction update as the runner saw it.
@@ -101,6 +102,7 @@ private:
     graph::PredictionFusion fusion_;
     graph::InstanceTracker tracker_;
     std::map<SegmentId, SegmentId> instance_;
+    std::map<SegmentId, std::vector<NodeHistoryEntry>> history_;
     std::vector<GnnUpdateRecord> updates_;
 
     // Stepping-thread bookkeeping.

@@ -139,6 +139,23 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
                 seg["class_probs"] = it->second;
                 seg["fusion_weight"] = predictions->node_weight.at(id);
                 seg["instance"] = predictions->instance.at(id).value();
+                if (const auto f = predictions->node_last_frame.find(id);
+                    f != predictions->node_last_frame.end()) {
+                    seg["last_predicted_frame"] = f->second;
+                }
+                if (const auto h = predictions->history.find(id);
+                    h != predictions->history.end()) {
+                    nlohmann::json list = nlohmann::json::array();
+                    for (const NodeHistoryEntry& e : h->second) {
+                        list.push_back(
+                            {{"frame", e.frame},
+                             {"class", std::string(io::kClassNames[static_cast<std::size_t>(
+                                           e.class_id)])},
+                             {"probability", e.probability},
+                             {"fusion_weight", e.weight}});
+                    }
+                    seg["history"] = list;
+                }
             }
         }
         segments.push_back(seg);

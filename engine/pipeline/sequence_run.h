@@ -6,6 +6,7 @@
 
 #include "engine/io/frame_source.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/pipeline_runner.h"
 #include "engine/pipeline/stage_timings.h"
 
 namespace sgf::pipeline {
@@ -23,5 +24,14 @@ struct SequenceRunResult {
 /// allow it, otherwise InputError propagates) and steps `pipeline` with it.
 SequenceRunResult RunSequence(io::FrameSource& source, Pipeline& pipeline,
                               const SequenceProgress& progress = nullptr);
+
+/// Called after each processed frame with the runner (e.g. to write the graph every K frames).
+using FrameCallback = std::function<void(PipelineRunner&)>;
+
+/// The same with the online runner (reconstruction here, the network in its thread); ends
+/// with PipelineRunner::Finish, so the last graph is predicted.
+SequenceRunResult RunSequence(io::FrameSource& source, PipelineRunner& runner,
+                              const SequenceProgress& progress = nullptr,
+                              const FrameCallback& after_frame = nullptr);
 
 }  // namespace sgf::pipeline

@@ -32,10 +32,11 @@ std::string CacheKey(const PipelineParams& params, const ExtractParams& extract)
     return hex.str();
 }
 
-/// Labels a graph sample from the map's stable surfels and the scene's ground truth.
-void Label(const recon::SurfelMap& map, const eval::GtSurface& gt,
-           const std::vector<eval::GtRelationship>& relationships, float assign_distance_m,
-           graph::GraphSample* sample) {
+}  // namespace
+
+void LabelSample(const recon::SurfelMap& map, const eval::GtSurface& gt,
+                 const std::vector<eval::GtRelationship>& relationships, float assign_distance_m,
+                 graph::GraphSample* sample) {
     std::vector<Eigen::Vector3f> positions;
     std::vector<std::int64_t> segment;
     for (std::size_t i = 0; i < map.size(); ++i) {
@@ -51,8 +52,6 @@ void Label(const recon::SurfelMap& map, const eval::GtSurface& gt,
     sample->surfel_instance = instance;
     sample->instance_class = gt.instance_class;
 }
-
-}  // namespace
 
 std::vector<graph::GraphSample> ExtractTrainingGraphs(const std::string& scene_dir,
                                                       const PipelineParams& params,
@@ -79,7 +78,7 @@ std::vector<graph::GraphSample> ExtractTrainingGraphs(const std::string& scene_d
             graph::GraphSample s = graph::BuildGraphSample(pipe.map(), pipe.graph(),
                                                            extract.points_per_node, extract.seed);
             s.scan_id = scan_id;
-            Label(pipe.map(), gt, relationships, extract.assign_distance_m, &s);
+            LabelSample(pipe.map(), gt, relationships, extract.assign_distance_m, &s);
             out.push_back(std::move(s));
             ++next;
         }

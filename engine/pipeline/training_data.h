@@ -9,8 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "engine/eval/graph_labels.h"
+#include "engine/eval/gt_scene.h"
 #include "engine/graph/graph_sample.h"
 #include "engine/pipeline/pipeline_params.h"
+#include "engine/recon/surfel_map.h"
 
 namespace sgf::pipeline {
 
@@ -21,6 +24,12 @@ struct ExtractParams {
     std::uint64_t seed = 7;                                  ///< point sampling
     float assign_distance_m = 0.05f;  ///< surfels farther from the GT surface match nothing
 };
+
+/// Labels `sample` (a graph of `map`) from the scene's ground truth: node classes and instances
+/// by the paper's segment matching, edge predicates, and the surfel-level truth for mIoU / PQ.
+void LabelSample(const recon::SurfelMap& map, const eval::GtSurface& gt,
+                 const std::vector<eval::GtRelationship>& relationships, float assign_distance_m,
+                 graph::GraphSample* sample);
 
 /// Runs the pipeline over the generated scene in `scene_dir` and returns one labelled graph per
 /// fraction (the last is the final map). Throws InputError on unreadable input.
