@@ -11,9 +11,9 @@
 
 #include <chrono>
 #include <cstdio>
-#include <optional>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "app/command.h"
@@ -44,7 +44,7 @@ struct GnnBench {
     std::vector<pipeline::GnnUpdateRecord> updates;  // pinned, inline pass
     std::vector<double> full_ms;                     // full recompute, per compared update
     std::vector<double> full_frames;
-    std::vector<double> compared_update_ms;          // the incremental update of those
+    std::vector<double> compared_update_ms;  // the incremental update of those
     int thread_frames = 0;
     double thread_wall_s = 0.0;
     std::size_t thread_updates = 0;
@@ -137,21 +137,21 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
     const double thread_fps =
         g.thread_wall_s > 0.0 ? static_cast<double>(g.thread_frames) / g.thread_wall_s : 0.0;
     (*json)["fps"] = thread_fps;
-    (*json)["gnn"] = {
-        {"updates", g.updates.size()},
-        {"graph_nodes_median", pipeline::Quantile(nodes, 0.5)},
-        {"graph_edges_median", pipeline::Quantile(edges, 0.5)},
-        {"update_median_ms", pipeline::Quantile(total, 0.5)},
-        {"update_p95_ms", pipeline::Quantile(total, 0.95)},
-        {"full_median_ms", pipeline::Quantile(g.full_ms, 0.5)},
-        {"full_vs_update_median", pipeline::Quantile(ratio, 0.5)},
-        {"full_vs_update_steady_median", pipeline::Quantile(steady, 0.5)},
-        {"per_update", table},
-        {"thread", {{"frames", g.thread_frames},
-                    {"wall_s", g.thread_wall_s},
-                    {"fps", thread_fps},
-                    {"updates", g.thread_updates},
-                    {"discarded_stale", g.thread_discarded}}}};
+    (*json)["gnn"] = {{"updates", g.updates.size()},
+                      {"graph_nodes_median", pipeline::Quantile(nodes, 0.5)},
+                      {"graph_edges_median", pipeline::Quantile(edges, 0.5)},
+                      {"update_median_ms", pipeline::Quantile(total, 0.5)},
+                      {"update_p95_ms", pipeline::Quantile(total, 0.95)},
+                      {"full_median_ms", pipeline::Quantile(g.full_ms, 0.5)},
+                      {"full_vs_update_median", pipeline::Quantile(ratio, 0.5)},
+                      {"full_vs_update_steady_median", pipeline::Quantile(steady, 0.5)},
+                      {"per_update", table},
+                      {"thread",
+                       {{"frames", g.thread_frames},
+                        {"wall_s", g.thread_wall_s},
+                        {"fps", thread_fps},
+                        {"updates", g.thread_updates},
+                        {"discarded_stale", g.thread_discarded}}}};
     *text += fmt::format(
         "network updates (inline, same core): {} updates, graph median {:.0f} nodes / {:.0f} "
         "directed edges\n  {:<20} {:>10} {:>9}\n{}"
@@ -175,7 +175,7 @@ void WriteGnnPlot(const GnnBench& g, const std::string& path) {
     }
     io::PlotSeries full{"full recompute", g.full_frames, g.full_ms, {214, 39, 40}};
     io::WritePng(path, io::LinePlot("scene graph prediction time per update", "frame",
-                                      "milliseconds", {full, inc}));
+                                    "milliseconds", {full, inc}));
 }
 
 BenchReport Report(const BenchArgs& args, const pipeline::Pipeline& pipe,

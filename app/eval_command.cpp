@@ -10,8 +10,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <map>
 #include <iostream>
+#include <map>
 
 #include "app/command.h"
 #include "app/frame_progress.h"
@@ -167,10 +167,10 @@ int RunGraphEval(const EvalArgs& args) {
             ScoreScene(args, scenes[k], model, cache, &scores);
         }
     }
-    std::cout << fmt::format("model {} ({}){}\n", model.id(), model_path,
-                             args.edge_keep < 1.0
-                                 ? fmt::format(", {:.0f}% of edges (full mode)", 100 * args.edge_keep)
-                                 : std::string());
+    std::cout << fmt::format(
+        "model {} ({}){}\n", model.id(), model_path,
+        args.edge_keep < 1.0 ? fmt::format(", {:.0f}% of edges (full mode)", 100 * args.edge_keep)
+                             : std::string());
     nlohmann::json modes = nlohmann::json::object();
     for (const std::string& mode : args.modes) {
         const eval::GraphMetrics m = eval::Finish(scores.counts[mode]);
@@ -245,8 +245,8 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
                     "modes to score: full incremental incremental_no_fusion "
                     "incremental_no_same_part (default: the first three)")
         ->delimiter(',')
-        ->check(CLI::IsMember({"full", "incremental", "incremental_no_fusion",
-                               "incremental_no_same_part"}));
+        ->check(CLI::IsMember(
+            {"full", "incremental", "incremental_no_fusion", "incremental_no_same_part"}));
     cmd->add_option("--cache", args->cache, "graph cache folder (default DATA/graph-cache)");
     cmd->add_option("--confusion", args->confusion, "confusion-matrix PNG (default beside --json)");
     cmd->add_option("--json", args->json_path, "also write the metrics as JSON to this file");

@@ -103,8 +103,7 @@ int RunRun(const RunArgs& args) {
         FrameProgress progress;
         run = pipeline::RunSequence(
             *source, runner,
-            [&progress](std::size_t done, std::size_t n) { progress.Show("run", done, n); },
-            every);
+            [&progress](std::size_t done, std::size_t n) { progress.Show("run", done, n); }, every);
     }
     if (run.timings.size() == 0) throw InputError(args.path, std::nullopt, "no readable frames");
 

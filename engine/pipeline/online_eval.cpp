@@ -26,13 +26,13 @@ gnn::Prediction AlignPredictions(const GraphPredictions& p, const graph::GraphSa
                   out.class_probs.begin() + static_cast<std::ptrdiff_t>(i * io::kNumClasses));
     }
     for (std::size_t k = 0; k < out.edges; ++k) {
-        const graph::SegmentPair key{
-            sample.node_ids[static_cast<std::size_t>(sample.edge_from[k])],
-            sample.node_ids[static_cast<std::size_t>(sample.edge_to[k])]};
+        const graph::SegmentPair key{sample.node_ids[static_cast<std::size_t>(sample.edge_from[k])],
+                                     sample.node_ids[static_cast<std::size_t>(sample.edge_to[k])]};
         const auto it = p.edge_probs.find(key);
         if (it == p.edge_probs.end()) continue;
-        std::copy(it->second.begin(), it->second.end(),
-                  out.predicate_probs.begin() + static_cast<std::ptrdiff_t>(k * io::kNumPredicates));
+        std::copy(
+            it->second.begin(), it->second.end(),
+            out.predicate_probs.begin() + static_cast<std::ptrdiff_t>(k * io::kNumPredicates));
     }
     if (missing != nullptr) *missing = absent;
     return out;

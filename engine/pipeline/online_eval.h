@@ -14,7 +14,7 @@ namespace sgf::pipeline {
 
 /// The final graph of one online run and what the runner believed about it.
 struct OnlineSceneResult {
-    graph::GraphSample sample;  ///< labelled, nodes with enough stable surfels
+    graph::GraphSample sample;   ///< labelled, nodes with enough stable surfels
     gnn::Prediction prediction;  ///< fused distributions, aligned with `sample`
     std::size_t updates = 0;     ///< prediction updates merged
     int unpredicted_nodes = 0;   ///< sample nodes without a prediction (uniform in `prediction`)

@@ -163,8 +163,8 @@ void PipelineRunner::MergeOutput(const gnn::UpdateOutput& out, GnnUpdateRecord r
         if (online_.history) {
             const graph::FusedClasses& f = fusion_.nodes().at(out.nodes[i]);
             const int top = Argmax(f.probs);
-            history_[out.nodes[i]].push_back({out.frame, top,
-                                              f.probs[static_cast<std::size_t>(top)], f.weight});
+            history_[out.nodes[i]].push_back(
+                {out.frame, top, f.probs[static_cast<std::size_t>(top)], f.weight});
         }
     }
     for (std::size_t k = 0; k < out.edges.size(); ++k) {

@@ -143,14 +143,13 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
                     f != predictions->node_last_frame.end()) {
                     seg["last_predicted_frame"] = f->second;
                 }
-                if (const auto h = predictions->history.find(id);
-                    h != predictions->history.end()) {
+                if (const auto h = predictions->history.find(id); h != predictions->history.end()) {
                     nlohmann::json list = nlohmann::json::array();
                     for (const NodeHistoryEntry& e : h->second) {
                         list.push_back(
                             {{"frame", e.frame},
-                             {"class", std::string(io::kClassNames[static_cast<std::size_t>(
-                                           e.class_id)])},
+                             {"class",
+                              std::string(io::kClassNames[static_cast<std::size_t>(e.class_id)])},
                              {"probability", e.probability},
                              {"fusion_weight", e.weight}});
                     }

@@ -28,8 +28,8 @@ inline constexpr std::size_t kSegmentsPlyVertexBytes = 3 * 4 + 4 + 3 * 4 + 3 + 4
 
 /// One fused update of a node: what graph.json's per-segment history lists.
 struct NodeHistoryEntry {
-    int frame = 0;      ///< frames processed when the prediction's inputs were taken
-    int class_id = 0;   ///< argmax of the fused distribution after the update
+    int frame = 0;             ///< frames processed when the prediction's inputs were taken
+    int class_id = 0;          ///< argmax of the fused distribution after the update
     float probability = 0.0f;  ///< its fused probability
     float weight = 0.0f;       ///< fusion weight after the update
 };
@@ -42,7 +42,7 @@ struct GraphPredictions {
     std::map<SegmentId, float> node_weight;  ///< fusion weight (1 for a single prediction)
     std::map<std::pair<SegmentId, SegmentId>, std::array<float, io::kNumPredicates>> edge_probs;
     std::map<std::pair<SegmentId, SegmentId>, float> edge_weight;
-    std::map<SegmentId, SegmentId> instance;  ///< segment -> instance id (a segment id)
+    std::map<SegmentId, SegmentId> instance;   ///< segment -> instance id (a segment id)
     std::map<SegmentId, int> node_last_frame;  ///< frames processed at the last update
     std::map<SegmentId, std::vector<NodeHistoryEntry>> history;  ///< when recorded
 };

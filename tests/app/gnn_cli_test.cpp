@@ -138,6 +138,17 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     EXPECT_GE(full.at("object_r1").get<double>(), kMinObjectR1) << eval.out;
     EXPECT_GE(full.at("predicate_r1").get<double>(), kMinPredicateR1) << eval.out;
     EXPECT_GE(full.at("miou").get<double>(), kMinMiou) << eval.out;
+    // The online modes (measured: incremental 0.812 / 0.841 / mIoU 0.500, PQ 48.7; without
+    // fusion 0.750 / 0.841 / 0.434, PQ 43.9), scored on the same kind of final graph.
+    for (const char* mode : {"incremental", "incremental_no_fusion"}) {
+        const nlohmann::json& m = j.at("modes").at(mode);
+        EXPECT_EQ(m.at("scenes"), 2) << mode;
+        EXPECT_GE(m.at("object_r1").get<double>(), kMinObjectR1) << mode << eval.out;
+        EXPECT_GE(m.at("predicate_r1").get<double>(), kMinPredicateR1) << mode << eval.out;
+        EXPECT_GE(m.at("miou").get<double>(), kMinMiou) << mode << eval.out;
+    }
+    EXPECT_GT(j.at("scenes").at(0).at("updates").get<int>(), 5);
+    EXPECT_EQ(j.at("scenes").at(0).at("unpredicted_nodes").get<int>(), 0);
     fs::remove_all(dir);
 }
 

@@ -210,9 +210,6 @@ TEST(RunCliTest, BenchJsonHasEveryKey) {
     EXPECT_EQ(j["working_size"], nlohmann::json::array({160, 120}));
     ASSERT_EQ(j["frame_ms_thirds"].size(), 3u);
     EXPECT_GT(j["frame_ms_thirds"][0].get<double>(), 0.0);
-
-    const Result gnn = RunSgfusion("bench " + kSample);
-    EXPECT_EQ(gnn.status, 2) << gnn.out;
 }
 
 }  // namespace

@@ -1,0 +1,149 @@
+// The online pipeline end to end: `sgfusion run` with the GNN thread and with --sync (the same
+// output for the same input), per-frame graphs (--graph-every), per-segment history, fusion
+// weights, and `sgfusion bench` with the network (the per-update table and the full-recompute
+// comparison).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/cli.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using sgf::testing::RunSgfusion;
+using Result = sgf::testing::CliResult;
+
+const std::string& kSample = sgf::testing::kRealSample;
+
+fs::path TempDir(const std::string& name) { return sgf::testing::FreshTempDir("online", name); }
+
+std::string ReadFile(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(ReadFile(p)); }
+
+std::string GraphFileName(int frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "graph_%06d.json", frame);
+    return name;
+}
+
+TEST(OnlineCliTest, SyncRunsAreIdenticalAndWriteGraphsEveryKFrames) {
+    const fs::path dir = TempDir("sync");
+    for (const char* name : {"a", "b"}) {
+        const Result r = RunSgfusion("run " + kSample + " --out " + (dir / name).string() +
+                                     " --sync --history --graph-every 10");
+        ASSERT_EQ(r.status, 0) << r.out;
+    }
+    for (const char* file : {"graph.json", "predictions.json", "objects.json", "segments.ply"}) {
+        EXPECT_EQ(ReadFile(dir / "a" / file), ReadFile(dir / "b" / file)) << file;
+    }
+    // graphs/graph_000010.json ... graph_000050.json, each the graph after that many frames.
+    for (int f = 10; f <= 50; f += 10) {
+        const fs::path p = dir / "a" / "graphs" / GraphFileName(f);
+        ASSERT_TRUE(fs::exists(p)) << p;
+        const nlohmann::json g = ReadJson(p);
+        EXPECT_EQ(g.at("frames").get<int>(), f);
+        EXPECT_EQ(ReadFile(p), ReadFile(dir / "b" / "graphs" / GraphFileName(f))) << p;
+    }
+    const nlohmann::json g = ReadJson(dir / "a" / "graph.json");
+    int fused = 0, with_history = 0;
+    for (const auto& s : g.at("segments")) {
+        if (!s.contains("class_probs")) continue;
+        fused += s.at("fusion_weight").get<double>() > 1.0;
+        ASSERT_TRUE(s.contains("history")) << s.at("id");
+        ++with_history;
+        int last = -1;
+        double weight = 0.0;
+        for (const auto& h : s.at("history")) {
+            EXPECT_GE(h.at("frame").get<int>(), last);
+            EXPECT_GE(h.at("fusion_weight").get<double>(), weight);
+            last = h.at("frame").get<int>();
+            weight = h.at("fusion_weight").get<double>();
+        }
+        EXPECT_LE(last, 50);
+        EXPECT_EQ(s.at("last_predicted_frame").get<int>(), last);
+    }
+    EXPECT_GE(with_history, 3);
+    EXPECT_GE(fused, 1) << "some segment was predicted more than once and fused";
+    const nlohmann::json t = ReadJson(dir / "a" / "timing.json");
+    EXPECT_EQ(t.at("gnn").at("mode"), "sync");
+    EXPECT_GT(t.at("gnn").at("updates").get<int>(), 5);
+    EXPECT_EQ(t.at("gnn").at("discarded_stale").get<int>(), 0);
+}
+
+TEST(OnlineCliTest, TheGnnThreadPredictsEverySegmentTheNetworkSees) {
+    const fs::path dir = TempDir("thread");
+    const Result r = RunSgfusion("run " + kSample + " --out " + dir.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    const nlohmann::json g = ReadJson(dir / "graph.json");
+    const int min_surfels = g.at("params").at("graph").at("min_surfels").get<int>();
+    int eligible = 0;
+    std::set<int> instance_ids;
+    for (const auto& s : g.at("segments")) {
+        if (s.at("surfels").get<int>() < min_surfels) continue;
+        ++eligible;
+        EXPECT_TRUE(s.contains("class_probs")) << s.at("id");
+        instance_ids.insert(s.at("instance").get<int>());
+    }
+    EXPECT_GE(eligible, 5);
+    std::set<int> listed;
+    for (const auto& inst : g.at("instances")) listed.insert(inst.at("id").get<int>());
+    EXPECT_EQ(listed, instance_ids);
+    const nlohmann::json t = ReadJson(dir / "timing.json");
+    EXPECT_EQ(t.at("gnn").at("mode"), "thread");
+    EXPECT_GT(t.at("gnn").at("updates").get<int>(), 0);
+    EXPECT_GE(t.at("gnn").at("update_p95_ms").get<double>(),
+              t.at("gnn").at("update_median_ms").get<double>());
+}
+
+TEST(OnlineCliTest, BenchWithTheNetworkComparesUpdatesWithFullRecomputes) {
+    const fs::path dir = TempDir("bench");
+    const Result r = RunSgfusion("bench " + kSample + " --json " + (dir / "b.json").string() +
+                                 " --plot " + (dir / "b.png").string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("full recompute"), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::exists(dir / "b.png"));
+    const nlohmann::json j = ReadJson(dir / "b.json");
+    const nlohmann::json& gnn = j.at("gnn");
+    EXPECT_GT(gnn.at("updates").get<int>(), 5);
+    EXPECT_GT(gnn.at("update_median_ms").get<double>(), 0.0);
+    EXPECT_GT(gnn.at("full_median_ms").get<double>(), 0.0);
+    for (const char* row :
+         {"node_features", "edge_features", "gnn_layer_1", "gnn_layer_2", "predictions"}) {
+        ASSERT_TRUE(gnn.at("per_update").contains(row)) << row;
+        EXPECT_GE(gnn.at("per_update").at(row).at("computed_mean").get<double>(), 0.0) << row;
+    }
+    // Feature reuse: fewer node features per update than nodes in the graph.
+    EXPECT_LT(gnn.at("per_update").at("node_features").at("computed_mean").get<double>(),
+              gnn.at("graph_nodes_median").get<double>());
+    EXPECT_GT(gnn.at("thread").at("fps").get<double>(), 0.0);
+    EXPECT_EQ(j.at("fps"), gnn.at("thread").at("fps"));
+    EXPECT_GT(j.at("processing_fps").get<double>(), 0.0);
+}
+
+TEST(OnlineCliTest, OnlineOptionsNeedTheNetwork) {
+    const fs::path dir = TempDir("opts");
+    for (const char* opt : {"--sync", "--no-fusion", "--fusion-cap 5"}) {
+        const Result r =
+            RunSgfusion("run " + kSample + " --out " + dir.string() + " --no-gnn " + opt);
+        EXPECT_NE(r.status, 0) << opt;
+    }
+    const Result bad =
+        RunSgfusion("run " + kSample + " --out " + dir.string() + " --graph-every 0");
+    EXPECT_NE(bad.status, 0);
+}
+
+}  // namespace
