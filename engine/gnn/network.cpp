@@ -41,6 +41,10 @@ class MlpImpl : public torch::nn::Module {
 public:
     MlpImpl(const std::vector<int>& sizes, bool relu_last);
     torch::Tensor forward(torch::Tensor x);
+    /// The first Linear layer (callers may apply it in pieces, see GnnLayerImpl::UpdateEdges).
+    torch::nn::Linear& first() { return layers_.front(); }
+    /// The rest of forward() given the first layer's output (before its ReLU).
+    torch::Tensor AfterFirst(torch::Tensor x);
 
 private:
     std::vector<torch::nn::Linear> layers_;
@@ -204,9 +208,11 @@ MlpImpl::MlpImpl(const std::vector<int>& sizes, bool relu_last) : relu_last_(rel
     }
 }
 
-torch::Tensor MlpImpl::forward(torch::Tensor x) {
+torch::Tensor MlpImpl::forward(torch::Tensor x) { return AfterFirst(layers_.front()->forward(x)); }
+
+torch::Tensor MlpImpl::AfterFirst(torch::Tensor x) {
     for (std::size_t k = 0; k < layers_.size(); ++k) {
-        x = layers_[k]->forward(x);
+        if (k > 0) x = layers_[k]->forward(x);
         if (k + 1 < layers_.size() || relu_last_) x = torch::relu(x);
     }
     return x;
@@ -265,11 +271,12 @@ torch::Tensor GnnLayerImpl::Messages(const torch::Tensor& node, const torch::Ten
     const std::int64_t dh = c_.node_dim / c_.heads;
     switch (c_.attention) {
         case Attention::kFat: {
-            const torch::Tensor q = query_->forward(node.index_select(0, to)).view({e, h, dh});
+            // Query and value are per node: computed once per node, then gathered per edge.
+            const torch::Tensor q = query_->forward(node).index_select(0, to).view({e, h, dh});
             const torch::Tensor k = key_->forward(edge).view({e, h, dh});
             const torch::Tensor a =
                 torch::softmax(attention_mlp_->forward(torch::cat({q, k}, -1)), -1);
-            const torch::Tensor v = value_->forward(node.index_select(0, from)).view({e, h, dh});
+            const torch::Tensor v = value_->forward(node).index_select(0, from).view({e, h, dh});
             return ScatterMax((a * v).view({e, h * dh}), to, n);
         }
         case Attention::kNone: {
@@ -303,8 +310,17 @@ torch::Tensor GnnLayerImpl::Messages(const torch::Tensor& node, const torch::Ten
 
 torch::Tensor GnnLayerImpl::UpdateEdges(const torch::Tensor& node, const torch::Tensor& edge,
                                         const torch::Tensor& from, const torch::Tensor& to) {
-    return edge_mlp_->forward(
-        torch::cat({node.index_select(0, from), edge, node.index_select(0, to)}, -1));
+    // The first layer of MLP([x_from, e, x_to]) split by columns: the node parts are computed
+    // once per node instead of once per edge (the same function, far fewer products on graphs
+    // with many edges per node).
+    const torch::nn::Linear& first = edge_mlp_->first();
+    const std::int64_t dn = node.size(1), de = edge.size(1);
+    const torch::Tensor& w = first->weight;
+    const torch::Tensor h = torch::mm(node, w.narrow(1, 0, dn).t()).index_select(0, from) +
+                            torch::mm(edge, w.narrow(1, dn, de).t()) +
+                            torch::mm(node, w.narrow(1, dn + de, dn).t()).index_select(0, to) +
+                            first->bias;
+    return edge_mlp_->AfterFirst(h);
 }
 
 torch::Tensor GnnLayerImpl::UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
