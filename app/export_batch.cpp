@@ -25,6 +25,7 @@
 #include "engine/io/image_io.h"
 #include "engine/io/output_files.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/pipeline_runner.h"
 #include "engine/pipeline/run_outputs.h"
 #include "engine/pipeline/sequence_run.h"
 
@@ -82,22 +83,24 @@ std::optional<ScanRow> ReadMarker(const fs::path& dir, const ScanEntry& scan) {
     }
 }
 
-/// The network shared by the worker threads (nullptr: --no-gnn). Predict runs one at a time:
-/// it is a short step after each scan's reconstruction, and LibTorch modules are not
-/// documented as safe to call from several threads at once.
+/// The network shared by the worker threads (nullptr: --no-gnn). Each scan runs the online
+/// pipeline inline (`run --sync`: the same result as `run --sync` on that scan); updates of
+/// different scans take turns on the model, as LibTorch modules are not documented as safe to
+/// call from several threads at once.
 struct Predictor {
     const gnn::Model* model = nullptr;
+    mutable std::mutex mutex;
 
-    std::optional<pipeline::GraphPredictions> Predict(const pipeline::Pipeline& pipe) const {
-        if (!model) return std::nullopt;
-        static std::mutex mutex;
-        std::lock_guard<std::mutex> lock(mutex);
-        return pipeline::PredictGraph(pipe.map(), pipe.graph(), *model);
+    pipeline::OnlineParams Online() const {
+        pipeline::OnlineParams online;
+        online.sync = true;
+        online.model_mutex = &mutex;
+        return online;
     }
 };
 
-// The work of `sgfusion run` on one scan (the network predicts once on the final graph, as
-// there), then the export of its folder, then the marker.
+// The work of `sgfusion run --sync` on one scan, then the export of its folder, then the
+// marker.
 ScanRow ProcessScan(const ScanEntry& scan, const BatchArgs& args,
                     const pipeline::PipelineParams& params, const Predictor& predictor,
                     bool show_progress) {
@@ -106,16 +109,18 @@ ScanRow ProcessScan(const ScanEntry& scan, const BatchArgs& args,
     auto source = io::OpenFrameSource(scan.path, args.source);
     io::PrepareOutputDir(dir.string());
 
-    pipeline::Pipeline pipe(params);
+    pipeline::PipelineRunner runner(params, predictor.model, predictor.Online());
+    const pipeline::Pipeline& pipe = runner.pipeline();
     pipeline::SequenceRunResult run;
     {
         FrameProgress progress;
-        run = pipeline::RunSequence(*source, pipe, [&](std::size_t done, std::size_t n) {
+        run = pipeline::RunSequence(*source, runner, [&](std::size_t done, std::size_t n) {
             if (show_progress) progress.Show(scan.scan_id.c_str(), done, n);
         });
     }
     if (run.timings.size() == 0) throw InputError(scan.path, std::nullopt, "no readable frames");
-    const std::optional<pipeline::GraphPredictions> predictions = predictor.Predict(pipe);
+    std::optional<pipeline::GraphPredictions> predictions;
+    if (predictor.model != nullptr) predictions = runner.Predictions();
     io::WriteFilesAtomic({
         {(dir / "segments.ply").string(), pipeline::SegmentsPly(pipe.map())},
         {(dir / "graph.json").string(),

@@ -81,7 +81,7 @@ void PipelineRunner::Worker() {
         std::optional<gnn::UpdateOutput> out;
         std::exception_ptr error;
         try {
-            out = predictor_->Update(in);
+            out = RunPredictor(in);
         } catch (...) {
             error = std::current_exception();
         }
@@ -91,6 +91,12 @@ void PipelineRunner::Worker() {
         busy_ = false;
         wake_.notify_all();
     }
+}
+
+gnn::UpdateOutput PipelineRunner::RunPredictor(const gnn::UpdateInput& in) {
+    if (online_.model_mutex == nullptr) return predictor_->Update(in);
+    std::lock_guard<std::mutex> lock(*online_.model_mutex);
+    return predictor_->Update(in);
 }
 
 void PipelineRunner::WaitIdle() {
@@ -219,7 +225,7 @@ bool PipelineRunner::StartUpdate() {
     if (online_.sync) {
         GnnUpdateRecord record;
         record.copy_ms = pending_copy_ms_;
-        MergeOutput(predictor_->Update(in), record);
+        MergeOutput(RunPredictor(in), record);
         return true;
     }
     {

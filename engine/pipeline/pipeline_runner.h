@@ -36,6 +36,8 @@ struct OnlineParams {
     float predicate_threshold = 0.5f;
     std::uint64_t sample_seed = 7;  ///< point sampling (as PredictGraph)
     bool history = false;           ///< record every node's fused class after each update
+    /// When several runners share one model (batch export's jobs), each update holds this.
+    std::mutex* model_mutex = nullptr;
 };
 
 /// One prediction update as the runner saw it.
@@ -93,6 +95,8 @@ private:
     /// nothing changed since the last one or the worker is busy.
     bool StartUpdate();
     void UpdateInstances();
+    /// The predictor's update, holding OnlineParams::model_mutex when given.
+    gnn::UpdateOutput RunPredictor(const gnn::UpdateInput& in);
 
     PipelineParams params_;
     Pipeline pipe_;
