@@ -3,6 +3,7 @@ sgf_add_module(pipeline
         pipeline.cpp
         pipeline_params.cpp
         run_outputs.cpp
+        scene_snapshot.cpp
         sequence_run.cpp
         stage_timings.cpp
         training_data.cpp
