@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "engine/core/error.h"
+#include "engine/export/graph_layout.h"
 
 namespace sgf::exporter {
 namespace {
@@ -346,6 +347,58 @@ GraphPictures DrawGraph(const ResultScene& scene, const GraphPictureOptions& opt
         out.svg = graph.Render("svg");
         const std::string png = graph.Render("png");
         out.png.assign(png.begin(), png.end());
+    } catch (...) {
+        gvFreeContext(gvc);
+        throw;
+    }
+    gvFreeContext(gvc);
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Interactive layout (the viewer's graph panel)
+// ---------------------------------------------------------------------------------------------
+
+std::map<int, Eigen::Vector2f> LayoutGraph(const std::vector<LayoutNode>& nodes,
+                                           const std::vector<std::pair<int, int>>& edges,
+                                           const std::map<int, Eigen::Vector2f>& previous) {
+    std::map<int, Eigen::Vector2f> out;
+    if (nodes.empty()) return out;
+    std::lock_guard<std::mutex> lock(GraphvizMutex());
+    GraphvizErrors().clear();
+    agseterrf(&CollectError);
+    agseterr(AGERR);
+    GVC_t* gvc = gvContext();
+    if (!gvc) Graph::Fail("graph layout", "no Graphviz context");
+    try {
+        Graph graph(gvc, "layout");
+        Agraph_t* g = graph.get();
+        Set(g, "overlap", "false");
+        Set(g, "start", "7");  // fixed seed: equal inputs, equal layout
+        Set(g, "maxiter", "300");
+        agattr(g, AGNODE, C("shape"), C("circle"));
+        agattr(g, AGNODE, C("width"), C("0.3"));
+        agattr(g, AGNODE, C("fixedsize"), C("true"));
+        agattr(g, AGNODE, C("label"), C(""));
+        std::map<int, Agnode_t*> by_id;
+        for (const LayoutNode& n : nodes) {
+            Agnode_t* node = agnode(g, C(fmt::format("n{}", n.id)), 1);
+            const auto it = previous.find(n.id);
+            const Eigen::Vector2f p = it != previous.end() ? it->second : n.hint_pt;
+            // neato reads start positions in inches.
+            Set(node, "pos", fmt::format("{:.3f},{:.3f}", p.x() / 72.0f, p.y() / 72.0f));
+            by_id[n.id] = node;
+        }
+        for (const auto& [a, b] : edges) {
+            const auto ia = by_id.find(a), ib = by_id.find(b);
+            if (ia == by_id.end() || ib == by_id.end() || a == b) continue;
+            agedge(g, ia->second, ib->second, nullptr, 1);
+        }
+        graph.Layout("neato");
+        for (const auto& [id, node] : by_id) {
+            out[id] = Eigen::Vector2f(static_cast<float>(ND_coord(node).x),
+                                      static_cast<float>(ND_coord(node).y));
+        }
     } catch (...) {
         gvFreeContext(gvc);
         throw;
