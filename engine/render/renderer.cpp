@@ -360,6 +360,17 @@ void Renderer::Present(int framebuffer_width, int framebuffer_height) const {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+void Renderer::PresentAt(int x, int y_top, int width, int height, int framebuffer_height) const {
+    const Impl& r = *impl_;
+    const int y0 = framebuffer_height - y_top - height;  // GL rows go up
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, r.width, r.height, x, y0, x + width, y0 + height, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
 std::string Renderer::GlInfo() const {
     const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));

@@ -36,6 +36,9 @@ public:
     IdImage ReadIds() const;
     /// Copies the picture into the context's default framebuffer (for windows), scaled to fit.
     void Present(int framebuffer_width, int framebuffer_height) const;
+    /// Copies the picture into the rectangle at (`x`, `y_top`) (pixels, row 0 at
+    /// the top) of a default framebuffer `framebuffer_height` pixels high.
+    void PresentAt(int x, int y_top, int width, int height, int framebuffer_height) const;
     /// "GL_RENDERER, GL_VERSION" of the context.
     std::string GlInfo() const;
 
