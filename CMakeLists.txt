@@ -39,6 +39,9 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(GRAPHVIZ REQUIRED IMPORTED_TARGET libgvc libcgraph)
 find_package(TinyGLTF 2.7 REQUIRED)
 find_program(SGF_GLAD glad REQUIRED)
+# Dear ImGui's OpenGL 3 backend as source (built against glad in ui/; libimgui-dev ships it).
+find_file(SGF_IMGUI_OPENGL3_SOURCE imgui_impl_opengl3.cpp
+    PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 # LibTorch 1.13 from Debian's libtorch-dev. Its CMake package drags in CUDA and Python probes,

@@ -1,6 +1,7 @@
 #include "engine/pipeline/scene_snapshot.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace sgf::pipeline {
@@ -102,7 +103,9 @@ SegmentId SceneSnapshot::LargestSegment() const {
 std::shared_ptr<SceneSnapshot> MakeSceneSnapshot(const Pipeline& pipe,
                                                  const GraphPredictions* predictions,
                                                  SnapshotContext context) {
+    static std::atomic<std::uint64_t> serials{0};
     auto snap = std::make_shared<SceneSnapshot>();
+    snap->serial = ++serials;
     snap->frame = context.frame;
     snap->total_frames = context.total_frames;
     snap->frames_processed = pipe.frames();

@@ -6,6 +6,7 @@
 /// which never touches the Pipeline.
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -65,6 +66,7 @@ struct SnapshotFrameImages {
 
 /// Everything the viewer draws of one pipeline state. Plain data, no references into the engine.
 struct SceneSnapshot {
+    std::uint64_t serial = 0;      ///< unique per MakeSceneSnapshot call in a process, from 1
     int frame = -1;                ///< position of the current frame in the source, -1: none yet
     long long frame_index = -1;    ///< the current frame's index in its sequence
     std::size_t total_frames = 0;  ///< frames of the source

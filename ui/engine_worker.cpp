@@ -1,0 +1,342 @@
+#include "ui/engine_worker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <utility>
+
+#include "engine/export/export_set.h"
+#include "engine/export/graph_layout.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/run_outputs.h"
+
+namespace sgf::ui {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// Start positions of new graph-panel nodes: centroids projected along the axis in which they
+// spread least, 150 points per metre.
+std::vector<exporter::LayoutNode> LayoutNodes(const pipeline::SceneSnapshot& snap) {
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+    Eigen::Vector3f hi = -lo;
+    for (const auto& [id, s] : snap.segments) {
+        lo = lo.cwiseMin(s.properties.centroid_m);
+        hi = hi.cwiseMax(s.properties.centroid_m);
+    }
+    int drop = 2;
+    if (!snap.segments.empty()) (hi - lo).minCoeff(&drop);
+    const int a = drop == 0 ? 1 : 0, b = drop == 2 ? 1 : 2;
+    std::vector<exporter::LayoutNode> nodes;
+    for (const auto& [id, s] : snap.segments) {
+        if (!s.predicted) continue;
+        const Eigen::Vector3f& c = s.properties.centroid_m;
+        nodes.push_back({static_cast<int>(id.value()),
+                         Eigen::Vector2f((c[a] - lo[a]) * 150.0f, (c[b] - lo[b]) * 150.0f)});
+    }
+    return nodes;
+}
+
+}  // namespace
+
+void AddGraphLayout(pipeline::SceneSnapshot& snap,
+                    const std::map<SegmentId, Eigen::Vector2f>& previous) {
+    std::map<int, Eigen::Vector2f> start;
+    for (const auto& [id, p] : previous) start[static_cast<int>(id.value())] = p;
+    std::vector<std::pair<int, int>> edges;
+    for (const pipeline::SnapshotEdge& e : snap.edges) {
+        if (e.from < e.to) {
+            edges.push_back({static_cast<int>(e.from.value()), static_cast<int>(e.to.value())});
+        }
+    }
+    snap.graph_layout.clear();
+    for (const auto& [id, p] : exporter::LayoutGraph(LayoutNodes(snap), edges, start)) {
+        snap.graph_layout[SegmentId(id)] = p;
+    }
+}
+
+// =============================================================================================
+// Engine-thread state (touched only by the engine thread)
+// =============================================================================================
+
+struct EngineWorker::State {
+    std::unique_ptr<io::FrameSource> source;
+    std::optional<pipeline::Pipeline> pipe;
+    int done = -1;  // source position of the last processed frame
+    std::vector<Pose> trajectory;
+    std::optional<RgbdFrame> last_frame;
+    pipeline::StageTimings timings;
+    std::optional<pipeline::GraphPredictions> predictions;
+    int predicted_frame = -1;
+    double gnn_ms = 0.0;
+    std::map<SegmentId, Eigen::Vector2f> layout;
+    struct Checkpoint {
+        int done;
+        pipeline::Pipeline pipe;
+        std::vector<Pose> trajectory;
+    };
+    std::deque<Checkpoint> checkpoints;
+};
+
+EngineWorker::EngineWorker(EngineOptions options)
+    : options_(std::move(options)), state_(std::make_unique<State>()) {
+    state_->source = io::OpenFrameSource(options_.path, options_.source);
+    state_->pipe.emplace(options_.params);
+    total_ = state_->source->Size();
+    speed_fps_ = options_.frames_per_second;
+    latest_ = std::make_shared<pipeline::SceneSnapshot>();
+    thread_ = std::thread([this] { Run(); });
+}
+
+EngineWorker::~EngineWorker() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+}
+
+void EngineWorker::Play() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    playing_ = true;
+    wake_.notify_all();
+}
+
+void EngineWorker::Pause() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    playing_ = false;
+    wake_.notify_all();
+}
+
+void EngineWorker::Step(int n) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    playing_ = false;
+    target_ = std::min(static_cast<int>(total_) - 1, std::max(target_, -1) + std::max(n, 0));
+    busy_ = true;
+    wake_.notify_all();
+}
+
+void EngineWorker::Seek(int frame) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    playing_ = false;
+    target_ = std::clamp(frame, 0, static_cast<int>(total_) - 1);
+    busy_ = true;
+    wake_.notify_all();
+}
+
+void EngineWorker::SetSpeed(double frames_per_second) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    speed_fps_ = std::max(0.0, frames_per_second);
+}
+
+void EngineWorker::RequestExport(const std::string& dir, bool full) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    export_dir_ = dir;
+    export_full_ = full;
+    busy_ = true;
+    wake_.notify_all();
+}
+
+std::string EngineWorker::TakeMessage() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::exchange(message_, std::string());
+}
+
+std::shared_ptr<const pipeline::SceneSnapshot> EngineWorker::Latest() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return latest_;
+}
+
+bool EngineWorker::playing() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return playing_;
+}
+
+bool EngineWorker::Idle() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_.empty() || stop_) return true;
+    const bool at_end = latest_->frame >= static_cast<int>(total_) - 1;
+    return !busy_ && (!playing_ || at_end);
+}
+
+std::string EngineWorker::Error() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return error_;
+}
+
+// =============================================================================================
+// The engine thread
+// =============================================================================================
+
+std::string EngineWorker::Export(const std::string& dir, bool full) {
+    State& s = *state_;
+    try {
+        pipeline::PrepareOutputDir(dir);
+        const std::filesystem::path out(dir);
+        const std::string json = pipeline::GraphJson(
+            s.pipe->graph(), options_.params, pipeline::ScanIdFromPath(options_.path),
+            s.pipe->frames(), 1, s.predictions ? &*s.predictions : nullptr);
+        std::vector<std::pair<std::string, std::vector<std::uint8_t>>> files = {
+            {(out / "graph.json").string(), {json.begin(), json.end()}}};
+        if (full)
+            files.push_back(
+                {(out / "segments.ply").string(), pipeline::SegmentsPly(s.pipe->map())});
+        pipeline::WriteFilesAtomic(files);
+        if (!full) return "wrote " + (out / "graph.json").string();
+        exporter::ExportResult(dir, dir);
+        return "wrote " + (out / "scene.glb").string() + " and the export set";
+    } catch (const std::exception& e) {
+        return std::string("export failed: ") + e.what();
+    }
+}
+
+void EngineWorker::Run() {
+    State& s = *state_;
+    Clock::time_point last_publish = Clock::now() - std::chrono::hours(1);
+    Clock::time_point next_frame_time = Clock::now();
+    Clock::time_point fps_window = Clock::now();
+    long long fps_frames = 0;
+    try {
+        while (true) {
+            int target = 0;
+            bool playing = false;
+            double speed = 0.0;
+            {
+                std::unique_lock<std::mutex> lock(mutex_);
+                const int last = static_cast<int>(total_) - 1;
+                wake_.wait(lock, [&] {
+                    return stop_ || target_ != s.done || (playing_ && s.done < last) || busy_;
+                });
+                if (stop_) return;
+                if (playing_) {
+                    if (s.done >= last) {
+                        playing_ = false;
+                    } else {
+                        target_ = s.done + 1;
+                    }
+                }
+                if (!export_dir_.empty()) {
+                    const std::string dir = std::exchange(export_dir_, std::string());
+                    const bool full = export_full_;
+                    lock.unlock();
+                    const std::string message = Export(dir, full);
+                    lock.lock();
+                    message_ = message;
+                    busy_ = target_ != s.done || playing_;
+                    continue;
+                }
+                if (target_ == s.done && !busy_) continue;
+                busy_ = true;
+                target = target_;
+                playing = playing_;
+                speed = speed_fps_;
+            }
+            if (playing && speed > 0.0) {
+                std::this_thread::sleep_until(next_frame_time);
+                next_frame_time =
+                    std::max(next_frame_time, Clock::now() - std::chrono::seconds(1)) +
+                    std::chrono::microseconds(static_cast<long long>(1e6 / speed));
+            } else {
+                next_frame_time = Clock::now();
+            }
+            // Seeking back: restart from the newest checkpoint at or before the target.
+            if (target < s.done) {
+                while (!s.checkpoints.empty() && s.checkpoints.back().done > target) {
+                    s.checkpoints.pop_back();
+                }
+                if (s.checkpoints.empty()) {
+                    s.pipe.emplace(options_.params);
+                    s.done = -1;
+                    s.trajectory.clear();
+                } else {
+                    s.pipe.emplace(s.checkpoints.back().pipe);
+                    s.done = s.checkpoints.back().done;
+                    s.trajectory = s.checkpoints.back().trajectory;
+                }
+                s.predictions.reset();
+                s.predicted_frame = -1;
+                s.last_frame.reset();
+            }
+            if (target > s.done) {
+                const int next = s.done + 1;
+                const Clock::time_point read_start = Clock::now();
+                RgbdFrame frame = s.source->Read(static_cast<std::size_t>(next));
+                const double read_ms = MsSince(read_start);
+                s.timings = s.pipe->Step(frame).timings;
+                s.timings.read_ms = read_ms;
+                s.trajectory.push_back(frame.T_camera_to_world);
+                s.last_frame = std::move(frame);
+                s.done = next;
+                ++processed_total_;
+                ++fps_frames;
+                if (MsSince(fps_window) > 1000.0) {
+                    engine_fps_ = fps_frames * 1000.0 / MsSince(fps_window);
+                    fps_window = Clock::now();
+                    fps_frames = 0;
+                }
+                if ((s.done + 1) % options_.checkpoint_every == 0 &&
+                    (s.checkpoints.empty() || s.checkpoints.back().done < s.done)) {
+                    s.checkpoints.push_back({s.done, *s.pipe, s.trajectory});
+                    // Keep memory bounded: drop every second old checkpoint.
+                    if (static_cast<int>(s.checkpoints.size()) > options_.max_checkpoints) {
+                        for (std::size_t k = 1; k < s.checkpoints.size() - 1; k += 1) {
+                            s.checkpoints.erase(s.checkpoints.begin() + static_cast<long>(k));
+                        }
+                    }
+                }
+            }
+            const bool at_rest = s.done == target && !playing;
+            // Predictions at fixed frames while playing, and at every resting frame, so the
+            // state at rest on frame N never depends on how it was reached.
+            const bool predict_now =
+                options_.model && s.done >= 0 && s.predicted_frame != s.done &&
+                (at_rest || (playing && (s.done + 1) % options_.predict_every == 0));
+            if (predict_now) {
+                const Clock::time_point t = Clock::now();
+                s.predictions =
+                    pipeline::PredictGraph(s.pipe->map(), s.pipe->graph(), *options_.model);
+                s.gnn_ms = MsSince(t);
+                s.predicted_frame = s.done;
+            }
+            if (at_rest || playing || predict_now || MsSince(last_publish) > 100.0) {
+                pipeline::SnapshotContext ctx;
+                ctx.frame = s.done;
+                ctx.total_frames = total_;
+                ctx.last_frame = s.last_frame ? &*s.last_frame : nullptr;
+                ctx.trajectory = s.trajectory;
+                ctx.timings = s.timings;
+                ctx.gnn_ms = s.gnn_ms;
+                ctx.predicted_frame = s.predicted_frame;
+                std::shared_ptr<pipeline::SceneSnapshot> snap = pipeline::MakeSceneSnapshot(
+                    *s.pipe, s.predictions ? &*s.predictions : nullptr, std::move(ctx));
+                if (options_.graph_layout && predict_now) {
+                    AddGraphLayout(*snap, s.layout);
+                    s.layout = snap->graph_layout;
+                }
+                snap->graph_layout = s.layout;
+                last_publish = Clock::now();
+                std::lock_guard<std::mutex> lock(mutex_);
+                latest_ = std::move(snap);
+                if (s.done == target_ && (!playing_ || s.done >= static_cast<int>(total_) - 1)) {
+                    busy_ = false;
+                }
+            }
+        }
+    } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        error_ = e.what();
+        busy_ = false;
+        playing_ = false;
+    }
+}
+
+}  // namespace sgf::ui
