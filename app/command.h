@@ -50,6 +50,7 @@ void RegisterSynthCommand(CLI::App& app, CommandRun& run);
 void RegisterEvalCommand(CLI::App& app, CommandRun& run);
 void RegisterTrainCommand(CLI::App& app, CommandRun& run);
 void RegisterExportCommand(CLI::App& app, CommandRun& run);
+void RegisterViewCommand(CLI::App& app, CommandRun& run);
 
 /// Records the process's command line (main does, before parsing) for metadata files.
 void SetInvocation(int argc, char** argv);

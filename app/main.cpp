@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     sgf::app::RegisterEvalCommand(app, run);
     sgf::app::RegisterTrainCommand(app, run);
     sgf::app::RegisterExportCommand(app, run);
+    sgf::app::RegisterViewCommand(app, run);
     sgf::app::SetInvocation(argc, argv);
 
     try {

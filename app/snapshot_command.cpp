@@ -1,5 +1,8 @@
 // `sgfusion snapshot PATH --out PNG`: the viewer's picture, rendered offscreen through OSMesa.
-// At this stage it shows the first frames back-projected and fused naively (concatenated).
+// Map modes (rgb, segment, semantic, instance, panoptic, confidence, entropy, updated) run the
+// pipeline to a frame and draw it with the viewer's own 3D view code (ui::DrawSceneView), or
+// with --ui the whole viewer window (ImGui on a null platform); `points` back-projects the first
+// frames naively. `--every K --out DIR` writes every K-th frame into DIR.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -7,37 +10,53 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iostream>
-#include <unordered_map>
+#include <optional>
+#include <sstream>
 
 #include "app/command.h"
+#include "engine/core/error.h"
 #include "engine/core/point_cloud.h"
 #include "engine/io/image_io.h"
-#include "engine/io/label_set.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/run_outputs.h"
+#include "engine/pipeline/scene_snapshot.h"
 #include "engine/render/orbit_camera.h"
 #include "engine/render/renderer.h"
+#include "ui/engine_worker.h"
+#include "ui/scene_view.h"
+#include "ui/viewer.h"
 
 namespace sgf::app {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct SnapshotArgs {
     std::string path;
     std::string out;
     io::SourceOptions source;
-    int frames = 10;     // frames fused
-    int frame_step = 1;  // take every n-th of the selected frames
-    int pixel_step = 2;  // back-project every n-th pixel
+    PipelineOptions pipeline;
+    int frames = 10;     // points: frames fused
+    int frame_step = 1;  // points: take every n-th of the selected frames
+    int pixel_step = 2;  // points: back-project every n-th pixel
     int width = 960;
     int height = 720;
+    std::string size;  // WxH, overrides width and height
     std::string view = "camera";
-    std::string mode = "points";  // points: naive back-projection; rgb / segments / semantic: map
-    std::string model;            // semantic: the model (default: the shipped one)
-    long long frame = -1;         // map modes: process up to this frame index (-1: all)
-    double pullback_m = 0.6;      // camera view: step back from the first frame's pose
+    std::string mode = "points";
+    std::string model;     // the model (default: the shipped one)
+    long long frame = -1;  // map modes: process up to this frame number (-1: all)
+    int every = 0;         // batch: every K-th frame into the folder --out
+    bool ui = false;       // the whole viewer window
+    bool no_overlays = false;
+    std::string select;  // segment to highlight: an id or "largest"
+    double pullback_m = 0.6;
     double hfov_deg = 80.0;
 };
+
+using SnapshotSink = std::function<void(const pipeline::SceneSnapshot&)>;
 
 render::SurfelCloud ToSurfels(const OrientedPointCloud& cloud) {
     render::SurfelCloud s;
@@ -80,76 +99,52 @@ render::RenderView MakeView(const SnapshotArgs& args, const Pose& first_pose,
     return view;
 }
 
-// A well-spread colour per segment id (golden-ratio hues), grey for unlabelled.
-Rgb8 SegmentColor(std::int64_t id) {
-    if (id <= 0) return {90, 90, 90};
-    const double h = std::fmod(static_cast<double>(id) * 0.618033988749895, 1.0) * 6.0;
-    const double s = 0.55 + 0.35 * std::fmod(static_cast<double>(id) * 0.371, 1.0);
-    const double v = 0.95;
-    const int sector = static_cast<int>(h);
-    const double f = h - sector, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-    const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
-    auto c = [](double x) { return static_cast<std::uint8_t>(std::lround(255.0 * x)); };
-    return {c(rgb[sector][0]), c(rgb[sector][1]), c(rgb[sector][2])};
-}
-
-// The pipeline's surfel map (stable surfels) after the frames up to `args.frame`.
-OrientedPointCloud MapCloud(io::FrameSource& source, const SnapshotArgs& args, Pose* first_pose) {
-    pipeline::Pipeline pipe;
-    for (std::size_t i = 0; i < source.Size(); ++i) {
-        const RgbdFrame frame = source.Read(i);
-        if (args.frame >= 0 && frame.index.value() > args.frame) break;
-        if (i == 0) *first_pose = frame.T_camera_to_world;
-        pipe.Step(frame);
-    }
-    const recon::SurfelMap& map = pipe.map();
-    // semantic: the network's class per predicted segment (one prediction on the final map).
-    std::unordered_map<std::int64_t, int> segment_class;
-    if (args.mode == "semantic") {
-        const pipeline::GraphPredictions p =
-            pipeline::PredictGraph(map, pipe.graph(), LoadInferenceModel(args.model));
-        for (const auto& [seg, probs] : p.node_probs) {
-            segment_class[seg.value()] =
-                static_cast<int>(std::max_element(probs.begin(), probs.end()) - probs.begin());
+// The Pipeline after the frames up to `args.frame` (all without it), with the network's
+// prediction for that state, as a snapshot: what the viewer shows at rest on that frame.
+std::shared_ptr<pipeline::SceneSnapshot> MapSnapshot(io::FrameSource& source,
+                                                     const SnapshotArgs& args,
+                                                     const gnn::Model* model,
+                                                     const SnapshotSink& sink = nullptr) {
+    pipeline::Pipeline pipe(MakePipelineParams(args.pipeline));
+    pipeline::SnapshotContext ctx;
+    ctx.total_frames = source.Size();
+    std::optional<RgbdFrame> last;
+    pipeline::StageTimings timings;
+    const auto snapshot = [&] {
+        ctx.frame = static_cast<int>(ctx.trajectory.size()) - 1;
+        ctx.last_frame = last ? &*last : nullptr;
+        ctx.timings = timings;
+        std::optional<pipeline::GraphPredictions> p;
+        if (model != nullptr && ctx.frame >= 0) {
+            const auto start = std::chrono::steady_clock::now();
+            p = pipeline::PredictGraph(pipe.map(), pipe.graph(), *model);
+            ctx.gnn_ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
+            ctx.predicted_frame = ctx.frame;
         }
-    }
-    const auto color_of = [&](std::size_t i) -> Rgb8 {
-        const std::int64_t seg = pipe.inseg().ResolveSegment(map.label(i)).value();
-        if (args.mode == "segments") return SegmentColor(seg);
-        if (args.mode == "semantic") {
-            const auto it = segment_class.find(seg);
-            return it == segment_class.end() ? Rgb8{110, 110, 110} : io::ClassColor(it->second);
-        }
-        return map.colors()[i];
+        auto snap = pipeline::MakeSceneSnapshot(pipe, p ? &*p : nullptr, ctx);
+        if (args.ui && !snap->model_id.empty()) ui::AddGraphLayout(*snap);
+        return snap;
     };
-    OrientedPointCloud cloud;
-    for (std::size_t i = 0; i < map.size(); ++i) {
-        if (!map.stable(i)) continue;
-        cloud.positions.push_back(map.positions()[i]);
-        cloud.normals.push_back(map.normals()[i]);
-        cloud.radii_m.push_back(map.radii_m()[i]);
-        cloud.colors.push_back(color_of(i));
+    for (std::size_t i = 0; i < source.Size(); ++i) {
+        RgbdFrame frame = source.Read(i);
+        if (args.frame >= 0 && frame.index.value() > args.frame) break;
+        timings = pipe.Step(frame).timings;
+        ctx.trajectory.push_back(frame.T_camera_to_world);
+        last = std::move(frame);
+        if (sink && i % static_cast<std::size_t>(args.every) == 0) sink(*snapshot());
     }
-    return cloud;
+    return snapshot();
 }
 
-int RunSnapshot(const SnapshotArgs& args) {
-    const auto start = std::chrono::steady_clock::now();
-    if (args.view != "camera" && args.view != "orbit") {
-        throw std::invalid_argument("--view must be 'camera' or 'orbit', not '" + args.view + "'");
-    }
-    auto source = io::OpenFrameSource(args.path, args.source);
-
+int RunPoints(const SnapshotArgs& args, io::FrameSource& source) {
     OrientedPointCloud cloud;
     Pose first_pose = Pose::Identity();
     int used = 0;
-    if (args.mode != "points") {
-        cloud = MapCloud(*source, args, &first_pose);
-        used = static_cast<int>(source->Size());
-    }
-    for (std::size_t i = 0; args.mode == "points" && i < source->Size() && used < args.frames;
+    for (std::size_t i = 0; i < source.Size() && used < args.frames;
          i += static_cast<std::size_t>(args.frame_step)) {
-        const RgbdFrame frame = source->Read(i);
+        const RgbdFrame frame = source.Read(i);
         if (used == 0) first_pose = frame.T_camera_to_world;
         cloud.Append(BackprojectFrame(frame, {.pixel_step = args.pixel_step}));
         ++used;
@@ -157,7 +152,6 @@ int RunSnapshot(const SnapshotArgs& args) {
     if (cloud.size() == 0) {
         throw InputError(args.path, std::nullopt, "no valid depth in the first frames");
     }
-
     std::string error;
     auto context = render::CreateOsMesaContext({}, &error);
     if (!context) throw std::runtime_error(error);
@@ -165,11 +159,97 @@ int RunSnapshot(const SnapshotArgs& args) {
     renderer.BeginFrame(MakeView(args, first_pose, cloud), {24, 26, 32});
     renderer.Draw(ToSurfels(cloud), {.ambient = 0.55f});
     io::WritePng(args.out, renderer.ReadColor());
+    std::cout << fmt::format("wrote {} ({}x{}, {} surfels from {} frames)\n", args.out, args.width,
+                             args.height, cloud.size(), used);
+    return 0;
+}
 
+/// Draws one snapshot as the viewer would and returns the picture.
+class SnapshotPainter {
+public:
+    explicit SnapshotPainter(const SnapshotArgs& args) : args_(args) {
+        if (!args.ui) {
+            std::string error;
+            context_ = render::CreateOsMesaContext({}, &error);
+            if (!context_) throw std::runtime_error(error);
+            renderer_ = std::make_unique<render::Renderer>(*context_);
+        }
+    }
+
+    ColorImage Paint(const pipeline::SceneSnapshot& snap) {
+        ui::ViewerState state;
+        state.view.mode = *ui::ParseColorMode(args_.mode);
+        state.view.show_graph = state.view.show_camera = !args_.no_overlays;
+        if (args_.select == "largest") {
+            state.view.selected = snap.LargestSegment();
+        } else if (!args_.select.empty()) {
+            state.view.selected = SegmentId(std::stoll(args_.select));
+            if (snap.Segment(state.view.selected) == nullptr) {
+                throw UsageError("--select: no segment " + args_.select + " at this frame");
+            }
+        }
+        if (args_.ui) return ui::RenderUiPicture(snap, state, args_.width, args_.height);
+        const double vfov = 2.0 * std::atan(std::tan(0.5 * args_.hfov_deg * M_PI / 180.0) *
+                                            args_.height / args_.width);
+        render::RenderView view = ui::DefaultOrbit(snap, vfov).View(args_.width, args_.height);
+        if (args_.view == "camera") {
+            OrientedPointCloud none;
+            const Pose first = snap.trajectory.empty() ? Pose::Identity() : snap.trajectory.front();
+            view = MakeView(args_, first, none);
+        }
+        ui::DrawSceneView(*renderer_, view, snap, state.view);
+        return renderer_->ReadColor();
+    }
+
+private:
+    const SnapshotArgs& args_;
+    std::unique_ptr<render::GlContext> context_;
+    std::unique_ptr<render::Renderer> renderer_;
+};
+
+int RunSnapshot(SnapshotArgs args) {
+    const auto start = std::chrono::steady_clock::now();
+    if (!args.size.empty()) {
+        char x = 0;
+        std::istringstream in(args.size);
+        if (!(in >> args.width >> x >> args.height) || x != 'x' || args.width < 16 ||
+            args.height < 16 || args.width > 8192 || args.height > 8192) {
+            throw UsageError("--size must be WxH (16..8192 each), not '" + args.size + "'");
+        }
+    }
+    if (args.mode == "points" && (args.ui || args.every > 0 || !args.select.empty())) {
+        throw UsageError("--ui, --every and --select need a map mode (--mode rgb, segment, ...)");
+    }
+    auto source = io::OpenFrameSource(args.path, args.source);
+    if (args.mode == "points") return RunPoints(args, *source);
+
+    std::optional<gnn::Model> model;
+    if (!args.pipeline.no_gnn) model.emplace(LoadInferenceModel(args.model));
+    SnapshotPainter painter(args);
+    int written = 0;
+    std::shared_ptr<pipeline::SceneSnapshot> snap;
+    if (args.every > 0) {
+        pipeline::PrepareOutputDir(args.out);
+        snap = MapSnapshot(
+            *source, args, model ? &*model : nullptr, [&](const pipeline::SceneSnapshot& s) {
+                io::WritePng(
+                    (fs::path(args.out) / fmt::format("frame_{:06d}.png", s.frame_index)).string(),
+                    painter.Paint(s));
+                ++written;
+            });
+    } else {
+        snap = MapSnapshot(*source, args, model ? &*model : nullptr);
+        if (snap->frame < 0) throw InputError(args.path, std::nullopt, "no frames up to --frame");
+        io::WritePng(args.out, painter.Paint(*snap));
+        written = 1;
+    }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cout << fmt::format("wrote {} ({}x{}, {} surfels from {} frames, {:.1f} s)\n", args.out,
-                             args.width, args.height, cloud.size(), used, seconds);
+    std::cout << fmt::format(
+        "wrote {} ({} picture{}, {}x{}, {} surfels, {} segments after {} frames, "
+        "{:.1f} s)\n",
+        args.out, written, written == 1 ? "" : "s", args.width, args.height, snap->surfels.size(),
+        snap->segments.size(), snap->frame + 1, seconds);
     return 0;
 }
 
@@ -177,29 +257,35 @@ int RunSnapshot(const SnapshotArgs& args) {
 
 void RegisterSnapshotCommand(CLI::App& app, CommandRun& run) {
     auto args = std::make_shared<SnapshotArgs>();
-    CLI::App* cmd =
-        app.add_subcommand("snapshot",
-                           "Render a sequence offscreen (OSMesa) to a PNG: the first frames, "
-                           "back-projected as surfels");
+    CLI::App* cmd = app.add_subcommand(
+        "snapshot", "Render the viewer's picture of a sequence offscreen (OSMesa) to a PNG");
     cmd->add_option("PATH", args->path, "sequence folder or .sens file")->required();
-    cmd->add_option("--out", args->out, "output PNG file")->required();
-    cmd->add_option("--frames", args->frames, "number of frames fused")->check(CLI::PositiveNumber);
-    cmd->add_option("--frame-step", args->frame_step, "use every n-th selected frame")
+    cmd->add_option("--out", args->out, "output PNG file (with --every: a folder)")->required();
+    cmd->add_option("--mode", args->mode,
+                    "points (first frames back-projected, the default) or a viewer colour mode: "
+                    "rgb, segment, semantic, instance, panoptic, confidence, entropy, updated")
+        ->check(CLI::IsMember({"points", "rgb", "segment", "segments", "semantic", "instance",
+                               "panoptic", "confidence", "entropy", "updated"}));
+    cmd->add_option("--frame", args->frame, "map modes: stop after this frame number (-1: all)");
+    cmd->add_flag("--ui", args->ui, "the whole viewer window, panels included");
+    cmd->add_option("--size", args->size, "image size WxH (instead of --width and --height)");
+    cmd->add_option("--every", args->every, "batch: every K-th frame into the folder --out")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--pixel-step", args->pixel_step, "back-project every n-th pixel")
+    cmd->add_option("--select", args->select, "map modes: highlight segment ID (or 'largest')");
+    cmd->add_flag("--no-overlays", args->no_overlays, "map modes: no graph, frustum, trajectory");
+    CLI::Option* no_gnn = AddPipelineOptions(*cmd, args->pipeline, "map modes: no predictions");
+    cmd->add_option("--model", args->model, "model (default: the shipped one)")->excludes(no_gnn);
+    cmd->add_option("--frames", args->frames, "points: number of frames fused")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--frame-step", args->frame_step, "points: use every n-th selected frame")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--pixel-step", args->pixel_step, "points: back-project every n-th pixel")
         ->check(CLI::Range(1, 16));
     cmd->add_option("--width", args->width, "image width, pixels")->check(CLI::Range(16, 8192));
     cmd->add_option("--height", args->height, "image height, pixels")->check(CLI::Range(16, 8192));
     cmd->add_option("--view", args->view,
-                    "camera (behind the first frame) or orbit (framing the cloud)")
+                    "camera (behind the first frame) or orbit (the viewer's default view)")
         ->check(CLI::IsMember({"camera", "orbit"}));
-    cmd->add_option("--mode", args->mode,
-                    "points (first frames back-projected), rgb, segments or semantic (the "
-                    "pipeline's surfel map; semantic: predicted class colours, grey = not "
-                    "predicted)")
-        ->check(CLI::IsMember({"points", "rgb", "segments", "semantic"}));
-    cmd->add_option("--model", args->model, "semantic mode: model (default: the shipped one)");
-    cmd->add_option("--frame", args->frame, "map modes: stop after this frame number (-1: all)");
     cmd->add_option("--pullback", args->pullback_m, "camera view: metres behind the first frame");
     cmd->add_option("--hfov", args->hfov_deg, "horizontal field of view, degrees")
         ->check(CLI::Range(10.0, 150.0));
