@@ -45,9 +45,10 @@ file(GLOB_RECURSE SGF_GL_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/ui/*_test.cpp)
 if(SGF_GL_TEST_SOURCES)
     add_executable(sgf_gl_tests ${SGF_GL_TEST_SOURCES}
-        ${CMAKE_CURRENT_SOURCE_DIR}/support/gl_fixture.cpp)
+        ${CMAKE_CURRENT_SOURCE_DIR}/support/gl_fixture.cpp
+        ${CMAKE_CURRENT_SOURCE_DIR}/ui/viewer_scene.cpp)
     target_link_libraries(sgf_gl_tests PRIVATE sgf_test_support sgf_render sgf_synth sgf_ui sgf_io
-        GTest::gtest_main)
+        sgf_pipeline sgf_gnn nlohmann_json::nlohmann_json GTest::gtest_main)
     sgf_warnings(sgf_gl_tests)
     gtest_discover_tests(sgf_gl_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gl)
 endif()

@@ -294,6 +294,12 @@ void EngineWorker::Run() {
                     }
                 }
             }
+            if (playing && s.done >= static_cast<int>(total_) - 1) {
+                // The end: playback stops and the last frame is a resting one (predicted).
+                std::lock_guard<std::mutex> lock(mutex_);
+                playing_ = false;
+                playing = false;
+            }
             const bool at_rest = s.done == target && !playing;
             // Predictions at fixed frames while playing, and at every resting frame, so the
             // state at rest on frame N never depends on how it was reached.

@@ -79,6 +79,12 @@ std::string Check(const ScriptCommand& c) {
         }
         return "";
     }
+    if (n == "export") {
+        return a.size() == 1 &&
+                       (a[0] == "gltf" || a[0] == "json" || a[0] == "view" || a[0] == "window")
+                   ? ""
+                   : "expects gltf, json, view or window";
+    }
     if (n == "dump-selection" || n == "dump-stats") return a.size() == 1 ? "" : "expects FILE.json";
     return "unknown command '" + n + "'";
 }

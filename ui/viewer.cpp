@@ -22,6 +22,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+void ApplyCommands(const UiCommands& c, const ViewerOptions& options, EngineWorker& engine,
+                   ViewerState& state, ViewerFrame& frame, const pipeline::SceneSnapshot& snap);
+
 // =============================================================================================
 // Script execution: one command at a time between UI frames; a command that waits returns
 // false until it is done.
@@ -29,8 +32,8 @@ using Clock = std::chrono::steady_clock;
 
 class ScriptRunner {
 public:
-    ScriptRunner(std::string path, std::vector<ScriptCommand> commands)
-        : path_(std::move(path)), commands_(std::move(commands)) {}
+    ScriptRunner(const ViewerOptions& options, std::vector<ScriptCommand> commands)
+        : options_(options), path_(options.script), commands_(std::move(commands)) {}
 
     bool Done() const { return next_ >= commands_.size(); }
     bool quit() const { return quit_; }
@@ -97,6 +100,22 @@ private:
             if (settle_-- > 0) return false;
             const bool view = a.size() == 2 && a[1] == "view";
             io::WritePng(a[0], view ? frame.ReadView() : frame.ReadWindow());
+        } else if (c.name == "export") {
+            // The export buttons; the engine thread writes the glTF and JSON, then reports.
+            if (first) {
+                UiCommands press;
+                press.export_gltf = a[0] == "gltf";
+                press.export_json = a[0] == "json";
+                press.export_view_png = a[0] == "view";
+                press.export_window_png = a[0] == "window";
+                state.status.clear();
+                ApplyCommands(press, options_, engine, state, frame, snap);
+            }
+            if (a[0] == "gltf" || a[0] == "json") {
+                if (std::string m = engine.TakeMessage(); !m.empty()) state.status = std::move(m);
+                if (state.status.empty()) return false;
+            }
+            if (state.status.rfind("wrote", 0) != 0) Fail(c, "export: " + state.status);
         } else if (c.name == "dump-selection") {
             std::ofstream out(a[0]);
             out << SelectionJson(state, snap) << "\n";
@@ -156,6 +175,7 @@ private:
         }
     }
 
+    const ViewerOptions& options_;
     std::string path_;
     std::vector<ScriptCommand> commands_;
     std::size_t next_ = 0;
@@ -200,7 +220,7 @@ void ApplyCommands(const UiCommands& c, const ViewerOptions& options, EngineWork
 
 int RunViewer(const ViewerOptions& options) {
     std::optional<ScriptRunner> script;
-    if (!options.script.empty()) script.emplace(options.script, ParseScript(options.script));
+    if (!options.script.empty()) script.emplace(options, ParseScript(options.script));
     std::string error;
     auto window = GlfwContext::Create({.width = options.width,
                                        .height = options.height,

@@ -1,0 +1,139 @@
+// Golden pictures of the viewer: the 3D view in every colour mode and the whole window, at the
+// last frame of a fixed generated scene (tests/ui/viewer_scene.h). SGF_UPDATE_GOLDEN=1 rewrites.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "tests/support/gl_fixture.h"
+#include "tests/support/golden.h"
+#include "tests/ui/viewer_scene.h"
+#include "ui/scene_view.h"
+#include "ui/viewer.h"
+
+namespace sgf::ui {
+namespace {
+
+using sgf::testing::CompareWithGolden;
+using sgf::testing::GoldenThresholds;
+
+// llvmpipe is deterministic on one machine; the network runs on several LibTorch threads, whose
+// reductions may move a probability in the last bits (a confidence colour by one level).
+const GoldenThresholds kViewSlack{32, 0.3,
+                                  "llvmpipe edge pixels across Mesa releases; LibTorch "
+                                  "reductions shift ramp colours by a level"};
+
+class ViewerGoldenTest : public sgf::testing::GlTest {
+protected:
+    void SetUp() override {
+        if (!context_) GTEST_SKIP() << "no OSMesa GL 3.3 context: " << context_error_;
+        snap_ = sgf::testing::ViewerTestSnapshot();
+        GlTest::SetUp();  // the scene's capture used a context of its own
+    }
+    ColorImage Draw(const SceneViewOptions& options) {
+        const render::RenderView view = DefaultOrbit(*snap_, 0.9).View(240, 180);
+        DrawSceneView(renderer(), view, *snap_, options);
+        return renderer().ReadColor();
+    }
+    std::shared_ptr<const pipeline::SceneSnapshot> snap_;
+};
+
+double MeanDiff(const ColorImage& a, const ColorImage& b) {
+    long long sum = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const Rgb8 x = a.pixels()[i], y = b.pixels()[i];
+        sum += std::abs(x.r - y.r) + std::abs(x.g - y.g) + std::abs(x.b - y.b);
+    }
+    return static_cast<double>(sum) / (3.0 * static_cast<double>(a.size()));
+}
+
+int CountHighlight(const ColorImage& image) {
+    int n = 0;
+    for (const Rgb8 c : image.pixels()) {
+        n += (c.r > 60 && c.b > 60 && std::abs(c.r - c.b) < 24 && c.g < 20) ? 1 : 0;
+    }
+    return n;
+}
+
+TEST_F(ViewerGoldenTest, TheSceneHasPredictedSegmentsAndEdges) {
+    int predicted = 0;
+    for (const auto& [id, s] : snap_->segments) predicted += s.predicted ? 1 : 0;
+    EXPECT_GE(predicted, 5);
+    EXPECT_GE(snap_->edges.size(), 20u);
+    EXPECT_EQ(snap_->frame, 59);
+    EXPECT_FALSE(snap_->graph_layout.empty());
+}
+
+TEST_F(ViewerGoldenTest, EveryColourModeMatchesItsGoldenAndDiffersFromTheOthers) {
+    std::vector<ColorImage> pictures;
+    for (ColorMode mode : kColorModes) {
+        SceneViewOptions options;
+        options.mode = mode;
+        pictures.push_back(Draw(options));
+        const auto r = CompareWithGolden("viewer_mode_" + std::string(ColorModeName(mode)),
+                                         pictures.back(), kViewSlack);
+        EXPECT_TRUE(r.ok) << r.message;
+    }
+    for (std::size_t i = 0; i < pictures.size(); ++i) {
+        for (std::size_t j = i + 1; j < pictures.size(); ++j) {
+            EXPECT_GT(MeanDiff(pictures[i], pictures[j]), 2.0)
+                << ColorModeName(kColorModes[i]) << " vs " << ColorModeName(kColorModes[j]);
+        }
+    }
+}
+
+TEST_F(ViewerGoldenTest, TheSelectedSegmentIsHighlightedWhereItsSurfelsAre) {
+    SceneViewOptions options;
+    options.mode = ColorMode::kSemantic;
+    options.show_graph = false;
+    const ColorImage plain = Draw(options);
+    EXPECT_LT(CountHighlight(plain), 5);
+    options.selected = snap_->LargestSegment();
+    const ColorImage selected = Draw(options);
+    const IdImage ids = renderer().ReadIds();
+    int segment_px = 0, highlighted_there = 0;
+    for (int y = 0; y < ids.height(); ++y) {
+        for (int x = 0; x < ids.width(); ++x) {
+            if (ids.at(x, y) != static_cast<std::uint32_t>(options.selected.value())) continue;
+            ++segment_px;
+            const Rgb8 c = selected.at(x, y);
+            highlighted_there += (c.r > 60 && c.b > 60 && c.g < 20) ? 1 : 0;
+        }
+    }
+    EXPECT_GT(segment_px, 200);
+    EXPECT_GT(highlighted_there, 0.95 * segment_px);
+    EXPECT_GE(CountHighlight(selected), highlighted_there * 9 / 10);
+}
+
+TEST_F(ViewerGoldenTest, TheWholeWindowMatchesItsGolden) {
+    ViewerState state;
+    state.view.mode = ColorMode::kSemantic;
+    state.view.selected = snap_->LargestSegment();
+    const ColorImage window = RenderUiPicture(*snap_, state, 960, 600);
+    GlTest::SetUp();
+    ASSERT_EQ(window.width(), 960);
+    ASSERT_EQ(window.height(), 600);
+    // The 3D view shows the highlight; the panels are drawn (not the clear colour).
+    const ViewerLayout layout = ComputeLayout(960, 600);
+    int highlight = 0, panel_text = 0;
+    for (int y = 0; y < layout.view_h; ++y) {
+        for (int x = layout.view_x; x < layout.view_x + layout.view_w; ++x) {
+            const Rgb8 c = window.at(x, y);
+            highlight += (c.r > 60 && c.b > 60 && c.g < 20) ? 1 : 0;
+        }
+    }
+    for (int y = 0; y < layout.height / 2; ++y) {
+        for (int x = 0; x < layout.left_w; ++x) {
+            const Rgb8 c = window.at(x, y);
+            panel_text += (c.r > 200 && c.g > 200 && c.b > 200) ? 1 : 0;
+        }
+    }
+    EXPECT_GT(highlight, 100);
+    EXPECT_GT(panel_text, 300);
+    const auto r = CompareWithGolden("viewer_ui", window, kViewSlack);
+    EXPECT_TRUE(r.ok) << r.message;
+}
+
+}  // namespace
+}  // namespace sgf::ui

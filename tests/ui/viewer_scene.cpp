@@ -1,0 +1,68 @@
+#include "tests/ui/viewer_scene.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "engine/gnn/model.h"
+#include "engine/io/frame_source.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/run_outputs.h"
+#include "engine/synth/dataset_writer.h"
+#include "engine/synth/scene.h"
+#include "tests/support/gl_fixture.h"
+#include "ui/engine_worker.h"
+
+namespace sgf::testing {
+
+const std::string& ViewerTestScenePath() {
+    static const std::string path = [] {
+        const std::filesystem::path dir =
+            std::filesystem::path(::testing::TempDir()) / "sgf-viewer-scene" / "scene_0000";
+        if (!synth::IsFinishedScene(dir.string())) {
+            std::filesystem::remove_all(dir);
+            std::filesystem::create_directories(dir.parent_path());
+            synth::CaptureParams params;
+            params.width = 320;
+            params.height = 240;
+            params.trajectory.frames = 60;
+            const synth::SceneIdentity id{"scene_0000", 3, 0, synth::SceneSeed(3, 0)};
+            std::string error;
+            auto context = render::CreateOsMesaContext({}, &error);
+            SGF_ASSERT(context != nullptr);
+            render::Renderer renderer(*context);
+            synth::WriteSceneFolder(synth::GenerateScene(params.scene, id.scene_seed), params, id,
+                                    dir.string(), &renderer);
+        }
+        return dir.string();
+    }();
+    return path;
+}
+
+std::shared_ptr<const pipeline::SceneSnapshot> ViewerTestSnapshot() {
+    static const std::shared_ptr<const pipeline::SceneSnapshot> snap = [] {
+        auto source = io::OpenFrameSource(ViewerTestScenePath());
+        pipeline::Pipeline pipe;
+        pipeline::SnapshotContext ctx;
+        ctx.total_frames = source->Size();
+        RgbdFrame last;
+        for (std::size_t i = 0; i < source->Size(); ++i) {
+            last = source->Read(i);
+            pipe.Step(last);
+            ctx.trajectory.push_back(last.T_camera_to_world);
+        }
+        ctx.frame = static_cast<int>(source->Size()) - 1;
+        ctx.last_frame = &last;
+        ctx.predicted_frame = ctx.frame;
+        const gnn::Model model =
+            gnn::Model::Load(std::string(SGF_SOURCE_DIR) + "/assets/models/sgfusion.pt");
+        const pipeline::GraphPredictions p =
+            pipeline::PredictGraph(pipe.map(), pipe.graph(), model);
+        std::shared_ptr<pipeline::SceneSnapshot> s = pipeline::MakeSceneSnapshot(pipe, &p, ctx);
+        ui::AddGraphLayout(*s);
+        return s;
+    }();
+    return snap;
+}
+
+}  // namespace sgf::testing
