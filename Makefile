@@ -48,6 +48,8 @@ screenshots: build
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/kitchen-semantic.png --mode semantic
 	$(SGFUSION) synth --out out/demo/synth --scenes 1 --seed 1
 	$(SGFUSION) snapshot $(DEMO_SCENE) --out screenshots/demo-semantic.png --mode semantic --view orbit
+	$(SGFUSION) snapshot $(DEMO_SCENE) --out screenshots/viewer-window.png --ui --size 1280x800 --frame 600 --mode semantic --select largest
+	$(SGFUSION) snapshot $(DEMO_SCENE) --out screenshots/viewer-panoptic.png --mode panoptic --view orbit --size 960x600 --frame 600
 	$(SGFUSION) run $(DEMO_SCENE) --out out/screenshots/demo-run
 	$(SGFUSION) export out/screenshots/demo-run --out out/screenshots/demo-graph --graph-max-edges 50
 	cp out/screenshots/demo-graph/graph.png screenshots/demo-graph.png

@@ -153,6 +153,15 @@ std::optional<InspectedNode> InspectNode(const pipeline::SceneSnapshot& snap, Se
                            e.predicted ? LabelPredicate(e, threshold) : -1, e.probs,
                            e.fusion_weight});
     }
+    // Relationships first, the most probable on top; then `same part` / none, then unpredicted.
+    const auto rank = [](const InspectedEdge& e) {
+        if (!e.predicted) return -2.0f;
+        if (e.label_predicate < 0) return -1.0f + e.probs[io::kSamePart] * 0.5f;
+        return e.probs[static_cast<std::size_t>(e.label_predicate)];
+    };
+    std::stable_sort(
+        n.edges.begin(), n.edges.end(),
+        [&](const InspectedEdge& a, const InspectedEdge& b) { return rank(a) > rank(b); });
     return n;
 }
 

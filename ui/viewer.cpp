@@ -232,6 +232,7 @@ int RunViewer(const ViewerOptions& options) {
     EngineWorker engine(options.engine);
     ViewerFrame frame(*window, window->window());
     ViewerState state;
+    state.speed_fps = static_cast<float>(options.engine.frames_per_second);
     if (!script && options.autoplay) engine.Play();
     std::deque<Clock::time_point> frame_times;
     while (!window->ShouldClose()) {

@@ -5,6 +5,9 @@
 #include <imgui_impl_opengl3.h>
 
 #include <glad/gl.h>
+// After glad: GLFW must not pull in a GL header of its own.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,8 +15,6 @@
 
 #include "ui/gl_texture.h"
 #include "ui/panels.h"
-
-struct GLFWwindow;
 
 namespace sgf::ui {
 
@@ -114,7 +115,7 @@ struct ViewerFrame::Impl {
 
     void UploadFrameImages(const pipeline::SceneSnapshot& snap);
     void HandleViewInput(ViewerState& state, const pipeline::SceneSnapshot& snap,
-                         const ViewerLayout& layout, const render::RenderView& view);
+                         const ViewerLayout& layout);
 };
 
 ViewerFrame::ViewerFrame(render::GlContext& context, void* platform_window)
@@ -165,8 +166,7 @@ void ViewerFrame::Impl::UploadFrameImages(const pipeline::SceneSnapshot& snap) {
 }
 
 void ViewerFrame::Impl::HandleViewInput(ViewerState& state, const pipeline::SceneSnapshot& snap,
-                                        const ViewerLayout& layout,
-                                        const render::RenderView& view) {
+                                        const ViewerLayout& layout) {
     const ImGuiIO& io = ImGui::GetIO();
     const float mx = io.MousePos.x - static_cast<float>(layout.view_x);
     const float my = io.MousePos.y - static_cast<float>(layout.view_y);
@@ -203,8 +203,27 @@ void ViewerFrame::Impl::HandleViewInput(ViewerState& state, const pipeline::Scen
         state.view.selected = snap.Segment(picked) != nullptr ? picked : SegmentId();
         state.selected_edge.reset();
     }
-    (void)view;
 }
+
+namespace {
+
+// Keys (window only; the null platform has none): space plays or pauses, R resets the view,
+// F follows the camera, S steps one frame.
+void HandleKeys(ViewerState& state, UiCommands* commands) {
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantCaptureKeyboard) return;
+    if (ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) {
+        (state.playing ? commands->pause : commands->play) = true;
+    }
+    if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) {
+        state.camera_ready = false;
+        state.follow_camera = false;
+    }
+    if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) state.follow_camera = !state.follow_camera;
+    if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) commands->step = 1;
+}
+
+}  // namespace
 
 void ViewerFrame::Draw(const pipeline::SceneSnapshot& snap, ViewerState& state,
                        UiCommands* commands, int width, int height, float delta_time_s) {
@@ -223,9 +242,9 @@ void ViewerFrame::Draw(const pipeline::SceneSnapshot& snap, ViewerState& state,
     }
     ImGui::NewFrame();
     const ViewerLayout layout = ComputeLayout(width, height);
-    render::RenderView view = ViewFor(state, snap, layout.view_w, layout.view_h);
-    r.HandleViewInput(state, snap, layout, view);
-    view = ViewFor(state, snap, layout.view_w, layout.view_h);
+    r.HandleViewInput(state, snap, layout);
+    if (r.platform) HandleKeys(state, commands);
+    const render::RenderView view = ViewFor(state, snap, layout.view_w, layout.view_h);
 
     const Impl::ViewKey key{snap.serial, state.view, view.T_camera_to_world.matrix(), layout.view_w,
                             layout.view_h};

@@ -11,15 +11,15 @@ namespace {
 
 const std::string kSample = std::string(SGF_SHARED_DIR) + "/data/7scenes-redkitchen-50";
 
-struct Run {
+struct PipelineRun {
     Pipeline pipe;
     std::vector<Pose> trajectory;
     RgbdFrame last;
 };
 
-Run RunFrames(int n) {
+PipelineRun RunFrames(int n) {
     auto source = io::OpenFrameSource(kSample);
-    Run r;
+    PipelineRun r;
     for (int i = 0; i < n; ++i) {
         r.last = source->Read(static_cast<std::size_t>(i));
         r.pipe.Step(r.last);
@@ -29,7 +29,7 @@ Run RunFrames(int n) {
 }
 
 TEST(SceneSnapshotTest, CopiesTheStableMapTheGraphAndTheCamera) {
-    const Run r = RunFrames(12);
+    const PipelineRun r = RunFrames(12);
     SnapshotContext ctx;
     ctx.frame = 11;
     ctx.total_frames = 50;
@@ -69,7 +69,7 @@ TEST(SceneSnapshotTest, CopiesTheStableMapTheGraphAndTheCamera) {
 }
 
 TEST(SceneSnapshotTest, CarriesPredictionsWithConfidenceEntropyAndInstances) {
-    const Run r = RunFrames(8);
+    const PipelineRun r = RunFrames(8);
     const auto nodes = r.pipe.graph().nodes();
     ASSERT_GE(nodes.size(), 2u);
     const SegmentId a = nodes.begin()->first, b = std::next(nodes.begin())->first;
