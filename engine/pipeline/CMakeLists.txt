@@ -5,6 +5,7 @@ sgf_add_module(pipeline
         pipeline_params.cpp
         pipeline_runner.cpp
         run_outputs.cpp
+        scene_snapshot.cpp
         sequence_run.cpp
         stage_timings.cpp
         training_data.cpp
