@@ -31,7 +31,6 @@ struct ViewArgs {
     std::string export_dir = "out/view";
     io::SourceOptions source;
     PipelineOptions pipeline;
-    int predict_every = 10;
     double speed_fps = 30.0;
     bool paused = false;
 };
@@ -78,7 +77,6 @@ int RunView(const ViewArgs& args) {
     options.engine.path = args.path.empty() ? DemoScene() : args.path;
     options.engine.source = args.source;
     options.engine.params = MakePipelineParams(args.pipeline);
-    options.engine.predict_every = args.predict_every;
     options.engine.frames_per_second = args.speed_fps;
     if (!args.pipeline.no_gnn) {
         options.engine.model = std::make_shared<const gnn::Model>(LoadInferenceModel(args.model));
@@ -100,9 +98,6 @@ void RegisterViewCommand(CLI::App& app, CommandRun& run) {
     CLI::Option* no_gnn = AddPipelineOptions(*cmd, args->pipeline, "no predictions");
     cmd->add_option("--model", args->model, "model (default: the shipped one)")->excludes(no_gnn);
     cmd->add_option("--size", args->size, "window size WxH");
-    cmd->add_option("--predict-every", args->predict_every,
-                    "frames between predictions while playing")
-        ->check(CLI::Range(1, 10000));
     cmd->add_option("--speed", args->speed_fps,
                     "playback speed, frames per second (0: as fast as possible)")
         ->check(CLI::Range(0.0, 1000.0));

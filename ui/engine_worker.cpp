@@ -12,6 +12,7 @@
 #include "engine/export/export_set.h"
 #include "engine/export/graph_layout.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/pipeline_runner.h"
 #include "engine/pipeline/run_outputs.h"
 
 namespace sgf::ui {
@@ -63,13 +64,23 @@ void AddGraphLayout(pipeline::SceneSnapshot& snap,
     }
 }
 
+// The online pipeline of `sgfusion run --sync`: the network inline, fused predictions, so the
+// viewer shows what `run --sync` writes for the same frames.
+std::unique_ptr<pipeline::PipelineRunner> MakeRunner(const EngineOptions& o) {
+    pipeline::OnlineParams online;
+    online.sync = true;
+    online.history = true;
+    return std::make_unique<pipeline::PipelineRunner>(o.params, o.model.get(), online);
+}
+
 // =============================================================================================
 // Engine-thread state (touched only by the engine thread)
 // =============================================================================================
 
 struct EngineWorker::State {
     std::unique_ptr<io::FrameSource> source;
-    std::optional<pipeline::Pipeline> pipe;
+    std::unique_ptr<pipeline::PipelineRunner> runner;  // sync: deterministic replay
+    const pipeline::Pipeline* pipe = nullptr;          // runner->pipeline()
     int done = -1;  // source position of the last processed frame
     std::vector<Pose> trajectory;
     std::optional<RgbdFrame> last_frame;
@@ -80,7 +91,7 @@ struct EngineWorker::State {
     std::map<SegmentId, Eigen::Vector2f> layout;
     struct Checkpoint {
         int done;
-        pipeline::Pipeline pipe;
+        std::shared_ptr<const pipeline::PipelineRunner::Checkpoint> runner;
         std::vector<Pose> trajectory;
     };
     std::deque<Checkpoint> checkpoints;
@@ -89,7 +100,8 @@ struct EngineWorker::State {
 EngineWorker::EngineWorker(EngineOptions options)
     : options_(std::move(options)), state_(std::make_unique<State>()) {
     state_->source = io::OpenFrameSource(options_.path, options_.source);
-    state_->pipe.emplace(options_.params);
+    state_->runner = MakeRunner(options_);
+    state_->pipe = &state_->runner->pipeline();
     total_ = state_->source->Size();
     speed_fps_ = options_.frames_per_second;
     latest_ = std::make_shared<pipeline::SceneSnapshot>();
@@ -254,16 +266,18 @@ void EngineWorker::Run() {
                     s.checkpoints.pop_back();
                 }
                 if (s.checkpoints.empty()) {
-                    s.pipe.emplace(options_.params);
+                    s.runner = MakeRunner(options_);
+                    s.pipe = &s.runner->pipeline();
                     s.done = -1;
                     s.trajectory.clear();
                 } else {
-                    s.pipe.emplace(s.checkpoints.back().pipe);
+                    s.runner->Restore(*s.checkpoints.back().runner);
                     s.done = s.checkpoints.back().done;
                     s.trajectory = s.checkpoints.back().trajectory;
                 }
                 s.predictions.reset();
-                s.predicted_frame = -1;
+                s.predicted_frame =
+                    s.runner->updates().empty() ? -1 : s.runner->updates().back().merged_at - 1;
                 s.last_frame.reset();
             }
             if (target > s.done) {
@@ -271,7 +285,12 @@ void EngineWorker::Run() {
                 const Clock::time_point read_start = Clock::now();
                 RgbdFrame frame = s.source->Read(static_cast<std::size_t>(next));
                 const double read_ms = MsSince(read_start);
-                s.timings = s.pipe->Step(frame).timings;
+                const std::size_t updates_before = s.runner->updates().size();
+                s.timings = s.runner->Step(frame).timings;
+                if (s.runner->updates().size() > updates_before) {
+                    s.gnn_ms = s.runner->updates().back().stats.total_ms;
+                    s.predicted_frame = next;
+                }
                 s.timings.read_ms = read_ms;
                 s.trajectory.push_back(frame.T_camera_to_world);
                 s.last_frame = std::move(frame);
@@ -285,7 +304,7 @@ void EngineWorker::Run() {
                 }
                 if ((s.done + 1) % options_.checkpoint_every == 0 &&
                     (s.checkpoints.empty() || s.checkpoints.back().done < s.done)) {
-                    s.checkpoints.push_back({s.done, *s.pipe, s.trajectory});
+                    s.checkpoints.push_back({s.done, s.runner->Save(), s.trajectory});
                     // Keep memory bounded: drop every second old checkpoint.
                     if (static_cast<int>(s.checkpoints.size()) > options_.max_checkpoints) {
                         for (std::size_t k = 1; k < s.checkpoints.size() - 1; k += 1) {
@@ -301,18 +320,10 @@ void EngineWorker::Run() {
                 playing = false;
             }
             const bool at_rest = s.done == target && !playing;
-            // Predictions at fixed frames while playing, and at every resting frame, so the
-            // state at rest on frame N never depends on how it was reached.
-            const bool predict_now =
-                options_.model && s.done >= 0 && s.predicted_frame != s.done &&
-                (at_rest || (playing && (s.done + 1) % options_.predict_every == 0));
-            if (predict_now) {
-                const Clock::time_point t = Clock::now();
-                s.predictions =
-                    pipeline::PredictGraph(s.pipe->map(), s.pipe->graph(), *options_.model);
-                s.gnn_ms = MsSince(t);
-                s.predicted_frame = s.done;
-            }
+            // The runner predicts inline as frames are processed (what is due); at rest the
+            // fused state is the one `run --sync` would have after these frames.
+            const bool predict_now = options_.model && s.done >= 0 && s.predicted_frame == s.done;
+            if (options_.model && s.done >= 0) s.predictions = s.runner->Predictions();
             if (at_rest || playing || predict_now || MsSince(last_publish) > 100.0) {
                 pipeline::SnapshotContext ctx;
                 ctx.frame = s.done;
@@ -324,7 +335,7 @@ void EngineWorker::Run() {
                 ctx.predicted_frame = s.predicted_frame;
                 std::shared_ptr<pipeline::SceneSnapshot> snap = pipeline::MakeSceneSnapshot(
                     *s.pipe, s.predictions ? &*s.predictions : nullptr, std::move(ctx));
-                if (options_.graph_layout && predict_now) {
+                if (options_.graph_layout && (predict_now || at_rest)) {
                     AddGraphLayout(*snap, s.layout);
                     s.layout = snap->graph_layout;
                 }

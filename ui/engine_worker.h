@@ -1,8 +1,8 @@
 #pragma once
-/// The viewer's engine thread: owns the frame source and the synchronous Pipeline, plays,
-/// steps and seeks (deterministic replay from checkpoints), runs the network and publishes
+/// The viewer's engine thread: owns the frame source and the online pipeline (PipelineRunner in
+/// sync mode: the network inline on its feature cache, fused predictions, as `run --sync`),
+/// plays, steps and seeks (deterministic replay from runner checkpoints) and publishes
 /// immutable SceneSnapshots. The UI thread only sends commands and reads the latest snapshot.
-/// (The adapter between the viewer and the engine: the one file to change for PipelineRunner.)
 
 #include <atomic>
 #include <condition_variable>
@@ -32,7 +32,6 @@ struct EngineOptions {
     io::SourceOptions source;                 ///< stride, range, depth limits
     pipeline::PipelineParams params;          ///< the pipeline's parameters
     std::shared_ptr<const gnn::Model> model;  ///< null: no predictions
-    int predict_every = 10;                   ///< frames between predictions while playing
     int checkpoint_every = 60;                ///< frames between pipeline checkpoints
     int max_checkpoints = 16;                 ///< oldest beyond this are thinned out
     double frames_per_second = 30.0;          ///< playback speed, 0: as fast as possible
@@ -40,8 +39,8 @@ struct EngineOptions {
 };
 
 /// The engine thread. Commands are asynchronous and cheap; the state they lead to is
-/// deterministic: at rest on frame N the snapshot is the Pipeline after frames 0..N with the
-/// network's prediction for that state.
+/// deterministic: at rest on frame N the snapshot is the online pipeline after frames 0..N
+/// with its fused predictions (what `run --sync` writes after those frames).
 class EngineWorker {
 public:
     /// Opens the source (throws InputError on a bad path) and starts the thread, paused before

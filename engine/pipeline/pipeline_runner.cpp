@@ -287,6 +287,49 @@ GraphPredictions PipelineRunner::Predictions() const {
     return p;
 }
 
+struct PipelineRunner::Checkpoint {
+    Pipeline pipe;
+    std::optional<gnn::IncrementalPredictor> predictor;
+    graph::PredictionFusion fusion;
+    graph::InstanceTracker tracker;
+    std::map<SegmentId, SegmentId> instance;
+    std::map<SegmentId, std::vector<NodeHistoryEntry>> history;
+    std::vector<GnnUpdateRecord> updates;
+    std::set<SegmentId> predictor_nodes;
+    std::set<SegmentId> force_feed;
+    std::uint64_t last_version;
+};
+
+std::shared_ptr<const PipelineRunner::Checkpoint> PipelineRunner::Save() {
+    WaitIdle();
+    CollectResult();
+    std::optional<gnn::IncrementalPredictor> predictor;
+    if (predictor_) predictor = *predictor_;
+    return std::make_shared<const Checkpoint>(
+        Checkpoint{pipe_, std::move(predictor), fusion_, tracker_, instance_, history_, updates_,
+                   predictor_nodes_, force_feed_, last_version_});
+}
+
+void PipelineRunner::Restore(const Checkpoint& c) {
+    WaitIdle();
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        result_.reset();
+        error_ = nullptr;
+    }
+    pipe_ = c.pipe;
+    if (predictor_ && c.predictor) *predictor_ = *c.predictor;
+    fusion_ = c.fusion;
+    tracker_ = c.tracker;
+    instance_ = c.instance;
+    history_ = c.history;
+    updates_ = c.updates;
+    predictor_nodes_ = c.predictor_nodes;
+    force_feed_ = c.force_feed;
+    stale_.clear();
+    last_version_ = c.last_version;
+}
+
 gnn::UpdateOutput PipelineRunner::RecomputeCached() {
     WaitIdle();
     CollectResult();

@@ -85,6 +85,14 @@ public:
     /// The worker's current cached outputs (waits for the worker first).
     gnn::UpdateOutput CachedOutputs();
 
+    /// Everything the runner knows, copied (the viewer's seek checkpoints): restoring it and
+    /// stepping on gives what stepping on from the saved moment gave, in sync mode exactly.
+    struct Checkpoint;
+    /// Waits for the worker first.
+    std::shared_ptr<const Checkpoint> Save();
+    /// Goes back to `checkpoint` (from this runner or one with the same parameters and model).
+    void Restore(const Checkpoint& checkpoint);
+
 private:
     void Worker();
     void WaitIdle();
