@@ -146,8 +146,7 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--model", args->model, "model (X.pt or X.json; default: the shipped one)")
         ->excludes(no_gnn);
     cmd->add_flag("--sync", args->sync,
-                  "predict inline on the reconstruction thread (deterministic output)")
-        ->excludes(no_gnn);
+                  "predict inline on the reconstruction thread (deterministic output)");
     cmd->add_flag("--no-fusion", args->no_fusion,
                   "keep only each node's and edge's latest prediction (no running average)")
         ->excludes(no_gnn);
