@@ -21,6 +21,7 @@
 
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
+#include "engine/core/interrupt.h"
 #include "engine/gnn/model.h"
 #include "engine/io/image_io.h"
 #include "engine/io/output_files.h"
@@ -37,7 +38,7 @@ namespace fs = std::filesystem;
 struct ScanRow {
     std::string scan;
     std::string path;
-    std::string status = "failed";  // done | skipped | failed
+    std::string status = "failed";  // done | skipped | failed | interrupted
     int frames = 0;
     std::size_t segments = 0;
     std::size_t instances = 0;
@@ -153,6 +154,10 @@ ScanRow ProcessScanCaught(const ScanEntry& scan, const BatchArgs& args,
                           bool show_progress) {
     try {
         return ProcessScan(scan, args, params, predictor, show_progress);
+    } catch (const Interrupted& e) {
+        ScanRow row = FailedRow(scan, e.what(), ExitCode::kInterrupted);
+        row.status = "interrupted";
+        return row;
     } catch (const InputError& e) {
         return FailedRow(scan, e.what(), ExitCode::kBadInput);
     } catch (const OutputError& e) {
@@ -201,10 +206,12 @@ void RunScans(const std::vector<ScanEntry>& scans, const std::vector<std::size_t
     std::atomic<std::size_t> finished{0};
     const bool show_progress = args.jobs == 1;
     const auto worker = [&] {
-        for (std::size_t t = next++; t < todo.size(); t = next++) {
+        // After Ctrl-C no new scan starts; the running ones stop at their next frame or write.
+        for (std::size_t t = next++; t < todo.size() && !InterruptRequested(); t = next++) {
             const std::size_t k = todo[t];
             (*rows)[k] = ProcessScanCaught(scans[k], args, params, predictor, show_progress);
             const ScanRow& r = (*rows)[k];
+            if (r.status == "interrupted") continue;
             std::lock_guard<std::mutex> lock(print_mutex);
             const std::size_t n = ++finished;
             if (r.status == "done") {
@@ -328,6 +335,14 @@ int RunExportBatch(const BatchArgs& args) {
         args.jobs, args.jobs == 1 ? "" : "s");
     std::cout.flush();
     RunScans(scans, todo, args, params, Predictor{model ? &*model : nullptr}, &rows);
+    if (InterruptRequested()) {
+        // Finished scans have their folders and markers (a re-run skips them); no summary is
+        // written for a batch that did not run to its end.
+        std::size_t finished = 0;
+        for (const ScanRow& r : rows) finished += r.status == "done" || r.status == "skipped";
+        throw Interrupted(fmt::format("after {} of {} scans had finished (run again to resume)",
+                                      finished, rows.size()));
+    }
 
     const std::string csv_name =
         shard_count == 1 ? std::string("summary.csv")

@@ -9,6 +9,7 @@
 
 #include "app/command.h"
 #include "app/export_batch.h"
+#include "engine/core/interrupt.h"
 #include "engine/export/export_set.h"
 
 namespace sgf::app {
@@ -22,6 +23,8 @@ struct ExportArgs {
 
 int RunExport(const ExportArgs& args, const CLI::App& cmd) {
     const BatchArgs& b = args.batch;
+    // Ctrl-C stops between frames, scans and file writes; finished outputs stay, status 130.
+    InstallInterruptHandlers();
     if (args.result.empty() == b.list.empty()) {
         throw UsageError("give a RESULT_DIR or --list FILE (one of them)");
     }

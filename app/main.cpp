@@ -8,6 +8,7 @@
 #include "app/command.h"
 #include "app/version.h"
 #include "engine/core/error.h"
+#include "engine/core/interrupt.h"
 
 namespace {
 
@@ -48,6 +49,8 @@ int main(int argc, char** argv) {
     }
     try {
         return run ? run() : 0;
+    } catch (const sgf::Interrupted& e) {
+        return Fail(sgf::ExitCode::kInterrupted, e.what());
     } catch (const sgf::app::UsageError& e) {
         return Fail(sgf::ExitCode::kUsage, e.what());
     } catch (const sgf::InputError& e) {

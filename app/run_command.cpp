@@ -12,6 +12,7 @@
 #include "app/command.h"
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
+#include "engine/core/interrupt.h"
 #include "engine/export/export_set.h"
 #include "engine/gnn/model.h"
 #include "engine/pipeline/pipeline.h"
@@ -34,6 +35,7 @@ std::vector<std::uint8_t> Bytes(const std::string& text) { return {text.begin(),
 
 int RunRun(const RunArgs& args) {
     const pipeline::PipelineParams params = MakePipelineParams(args.pipeline);
+    InstallInterruptHandlers();  // Ctrl-C stops between frames and writes, exit status 130
 
     auto source = io::OpenFrameSource(args.path, args.source);
     pipeline::PrepareOutputDir(args.out);

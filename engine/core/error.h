@@ -10,10 +10,11 @@ namespace sgf {
 /// Process exit statuses of `sgfusion` (documented in docs/ERRORS.md).
 enum class ExitCode : int {
     kOk = 0,
-    kFailure = 1,      ///< unexpected internal error
-    kUsage = 2,        ///< bad command line
-    kBadInput = 3,     ///< unreadable or invalid input data
-    kOutputError = 4,  ///< an output could not be written
+    kFailure = 1,        ///< unexpected internal error
+    kUsage = 2,          ///< bad command line
+    kBadInput = 3,       ///< unreadable or invalid input data
+    kOutputError = 4,    ///< an output could not be written
+    kInterrupted = 130,  ///< stopped by SIGINT or SIGTERM (128 + SIGINT, the shell convention)
 };
 
 /// Bad input found at an API boundary. `what()` is one line: "FILE: frame N: REASON".

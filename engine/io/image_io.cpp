@@ -21,6 +21,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/interrupt.h"
 
 namespace sgf::io {
 namespace {
@@ -185,6 +186,13 @@ void WriteFileAtomic(const std::string& path, const std::vector<std::uint8_t>& b
         ::unlink(tmp.c_str());
         throw OutputError(path, reason);
     };
+    // A stop request (Ctrl-C) between chunks: the temporary file goes, the final path is untouched.
+    auto stop_if_interrupted = [&] {
+        if (!InterruptRequested()) return;
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        throw Interrupted("while writing " + path);
+    };
     // The kill tests (tests/app/export_kill_test.cpp) need a write that is reliably in progress:
     // with SGF_TEST_WRITE_PAUSE_MS set, the first half is written, then the writer sleeps.
     const int pause_ms = TestWritePauseMs();
@@ -199,8 +207,12 @@ void WriteFileAtomic(const std::string& path, const std::vector<std::uint8_t>& b
         }
         done += static_cast<std::size_t>(n);
         if (done == pause_at) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
+            // In short steps, so a stop request during the pause is seen within 10 ms.
+            for (int slept = 0; slept < pause_ms && !InterruptRequested(); slept += 10) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(std::min(10, pause_ms)));
+            }
         }
+        stop_if_interrupted();
     }
     if (::fsync(fd) != 0) fail("fsync failed");
     // mkstemp creates 0600; outputs get the usual rw-r--r-- (reading the umask is not

@@ -56,7 +56,8 @@ void WritePng(const std::string& path, const ColorImage& image);
 void WritePng16(const std::string& path, const Depth16Image& image);
 
 /// Writes `bytes` to `path` atomically: to `path.tmp-XXXXXX` in the same folder, then renamed
-/// over `path`. On failure the temporary file is removed and OutputError is thrown.
+/// over `path`. On failure the temporary file is removed and OutputError is thrown; on a stop
+/// request (engine/core/interrupt.h) while writing, it is removed and Interrupted is thrown.
 void WriteFileAtomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
 /// Text overload of WriteFileAtomic.
 void WriteFileAtomic(const std::string& path, const std::string& text);

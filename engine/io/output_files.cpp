@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "engine/core/error.h"
+#include "engine/core/interrupt.h"
 #include "engine/io/image_io.h"
 
 namespace sgf::io {
@@ -21,6 +22,7 @@ void WriteFilesAtomic(const std::vector<OutputFile>& files) {
     };
     try {
         for (const auto& [path, bytes] : files) {
+            ThrowIfInterrupted("before writing " + path);
             WriteFileAtomic(path + suffix, bytes);
             staged.push_back(path + suffix);
         }
@@ -28,6 +30,8 @@ void WriteFilesAtomic(const std::vector<OutputFile>& files) {
         discard();
         throw;
     }
+    // Every file is staged: the renames are quick and are not interrupted, so a stop never
+    // leaves an old and new file mix.
     for (std::size_t k = 0; k < files.size(); ++k) {
         std::error_code ec;
         fs::rename(staged[k], files[k].first, ec);

@@ -15,7 +15,8 @@ using OutputFile = std::pair<std::string, std::vector<std::uint8_t>>;
 /// Writes every (path, bytes) pair or none: all go to temporary names in their own folders first
 /// (`PATH.partial-PID`, each written with WriteFileAtomic) and are renamed into place only when
 /// all were written, so a final path only ever holds a complete file (old or new). Throws
-/// OutputError naming the file; staged files are removed on failure.
+/// OutputError naming the file; staged files are removed on failure. A stop request
+/// (engine/core/interrupt.h) before the renames throws Interrupted, likewise removing them.
 void WriteFilesAtomic(const std::vector<OutputFile>& files);
 
 /// Creates `dir` (and parents) and checks that a file can be created in it. Throws OutputError.

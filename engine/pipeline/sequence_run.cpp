@@ -1,6 +1,11 @@
 #include "engine/pipeline/sequence_run.h"
 
+#include <algorithm>
 #include <chrono>
+#include <string>
+
+#include "engine/core/error.h"
+#include "engine/core/interrupt.h"
 
 namespace sgf::pipeline {
 
@@ -9,12 +14,20 @@ SequenceRunResult RunSequence(io::FrameSource& source, Pipeline& pipeline,
     SequenceRunResult result;
     const std::size_t n = source.Size();
     for (std::size_t i = 0; i < n; ++i) {
+        // Ctrl-C: stop between frames (a frame takes well under a second), nothing half-done.
+        if (InterruptRequested()) {
+            throw Interrupted("after " + std::to_string(i) + " of " + std::to_string(n) +
+                              " frames of " + source.Info().path);
+        }
         const auto start = std::chrono::steady_clock::now();
         std::optional<RgbdFrame> frame = source.TryRead(i);
         const double read_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
         if (frame) {
+            const auto& depth = frame->depth_m.pixels();
+            result.frames_without_depth +=
+                std::none_of(depth.begin(), depth.end(), [](float d) { return d > 0.0f; });
             StageTimings t = pipeline.Step(*frame).timings;
             t.read_ms = read_ms;
             result.timings.Add(t);
@@ -22,6 +35,12 @@ SequenceRunResult RunSequence(io::FrameSource& source, Pipeline& pipeline,
         if (progress) progress(i + 1, n);
     }
     result.skipped_frames = source.SkippedFrames();
+    const int read = static_cast<int>(result.timings.size());
+    if (read > 0 && result.frames_without_depth == read) {
+        throw InputError(source.Info().path, std::nullopt,
+                         "no frame has valid depth (" + std::to_string(read) +
+                             " frames read: all zero, invalid or outside the depth range)");
+    }
     return result;
 }
 

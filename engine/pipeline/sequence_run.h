@@ -15,12 +15,15 @@ using SequenceProgress = std::function<void(std::size_t, std::size_t)>;
 
 /// What RunSequence did.
 struct SequenceRunResult {
-    TimingLog timings;       ///< one entry per processed frame, read_ms included
-    int skipped_frames = 0;  ///< unreadable frames skipped (SourceOptions::skip_bad_frames)
+    TimingLog timings;             ///< one entry per processed frame, read_ms included
+    int skipped_frames = 0;        ///< unreadable frames skipped (SourceOptions::skip_bad_frames)
+    int frames_without_depth = 0;  ///< processed frames with no valid depth pixel
 };
 
 /// Reads every frame of `source` (TryRead: bad frames are skipped when the source's options
-/// allow it, otherwise InputError propagates) and steps `pipeline` with it.
+/// allow it, otherwise InputError propagates) and steps `pipeline` with it. Throws Interrupted
+/// between frames once a stop was requested (engine/core/interrupt.h), and InputError naming the
+/// sequence when frames were read but none had a valid depth pixel (nothing to reconstruct).
 SequenceRunResult RunSequence(io::FrameSource& source, Pipeline& pipeline,
                               const SequenceProgress& progress = nullptr);
 
