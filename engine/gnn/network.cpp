@@ -27,6 +27,7 @@
 #include "engine/core/error.h"
 #include "engine/core/hash.h"
 #include "engine/gnn/gnn_config.h"
+#include "engine/gnn/model_metadata.h"
 #include "engine/graph/graph_sample.h"
 #include "engine/io/image_io.h"
 #include "engine/io/label_set.h"
@@ -445,26 +446,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr const char* kFormat = "sgfusion-model";
-constexpr int kFormatVersion = 1;
-
-std::string Hex(std::uint64_t v) {
-    std::ostringstream s;
-    s << std::hex << v;
-    return s.str();
-}
-
 std::vector<std::uint8_t> ReadAll(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, std::nullopt, "cannot open model file");
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-json LabelsJson() {
-    json classes = json::array(), predicates = json::array();
-    for (auto n : io::kClassNames) classes.push_back(std::string(n));
-    for (auto n : io::kPredicateNames) predicates.push_back(std::string(n));
-    return {{"classes", classes}, {"predicates", predicates}};
 }
 
 /// Drops LibTorch's warnings (e.g. "scatter_reduce() is in beta"): they are not actionable for
@@ -516,39 +501,18 @@ Model Model::Load(const std::string& path) {
     SilenceTorchWarnings();
     const auto [weights_path, meta_path] = ModelFiles(path);
     const std::vector<std::uint8_t> meta_bytes = ReadAll(meta_path);
-    json meta;
-    try {
-        meta = json::parse(meta_bytes.begin(), meta_bytes.end());
-    } catch (const json::exception&) {
-        throw InputError(meta_path, std::nullopt, "model metadata is not valid JSON (truncated?)");
-    }
-    if (!meta.is_object() || meta.value("format", "") != kFormat) {
-        throw InputError(meta_path, std::nullopt, "not a SceneGraphFusion model metadata file");
-    }
-    if (meta.value("format_version", 0) != kFormatVersion) {
-        throw InputError(meta_path, std::nullopt,
-                         "model format version " + std::to_string(meta.value("format_version", 0)) +
-                             ", this build reads " + std::to_string(kFormatVersion));
-    }
-    if (!meta.contains("labels") || meta.at("labels") != LabelsJson()) {
-        throw InputError(meta_path, std::nullopt,
-                         "label sets differ from this build's 20 classes and 8 predicates");
-    }
+    const ModelMetadata meta =
+        ParseModelMetadata(std::string(meta_bytes.begin(), meta_bytes.end()), meta_path);
     auto impl = std::make_unique<Impl>();
-    try {
-        impl->config = NetworkConfigFromJson(meta.at("network").dump());
-    } catch (const std::exception& e) {
-        throw InputError(meta_path, std::nullopt, std::string("bad network section: ") + e.what());
-    }
+    impl->config = meta.network;
     const std::vector<std::uint8_t> weights = ReadAll(weights_path);
-    const json& w = meta.value("weights", json::object());
-    if (w.value("bytes", std::int64_t{-1}) != static_cast<std::int64_t>(weights.size())) {
+    if (meta.weights_bytes != static_cast<std::int64_t>(weights.size())) {
         throw InputError(weights_path, std::nullopt,
                          "weights file has " + std::to_string(weights.size()) +
-                             " bytes, metadata says " + std::to_string(w.value("bytes", -1)) +
+                             " bytes, metadata says " + std::to_string(meta.weights_bytes) +
                              " (truncated or replaced)");
     }
-    if (w.value("fnv1a64", "") != Hex(Fnv1a64(weights))) {
+    if (meta.weights_fnv1a64 != WeightsChecksum(weights)) {
         throw InputError(weights_path, std::nullopt, "weights checksum mismatch (corrupt file)");
     }
     impl->net = SceneGraphNet(impl->config);
@@ -582,8 +546,8 @@ Model Model::Load(const std::string& path) {
                          "weights do not fit the architecture in the metadata: " + what);
     }
     impl->net->eval();
-    impl->id = meta.value("id", "");
-    impl->metadata = meta.dump();
+    impl->id = meta.id;
+    impl->metadata = meta.json;
     return Model(std::move(impl));
 }
 
@@ -597,17 +561,10 @@ void Model::Save(const std::string& path, const std::string& metadata_json) cons
     }
     const std::string s = out.str();
     const std::vector<std::uint8_t> weights(s.begin(), s.end());
-    json meta = metadata_json.empty() ? json::object() : json::parse(metadata_json);
-    meta["format"] = kFormat;
-    meta["format_version"] = kFormatVersion;
-    meta["labels"] = LabelsJson();
-    meta["network"] = json::parse(NetworkConfigToJson(impl_->config));
-    meta["parameters"] = ParameterCount();
-    meta["weights"] = {{"file", fs::path(weights_path).filename().string()},
-                       {"bytes", weights.size()},
-                       {"fnv1a64", Hex(Fnv1a64(weights))}};
     io::WriteFileAtomic(weights_path, weights);
-    io::WriteFileAtomic(meta_path, meta.dump(2) + "\n");
+    io::WriteFileAtomic(meta_path,
+                        ModelMetadataJson(metadata_json, impl_->config, ParameterCount(),
+                                          fs::path(weights_path).filename().string(), weights));
 }
 
 Prediction Model::Predict(const graph::GraphSample& sample) const {
