@@ -12,7 +12,8 @@ file(GLOB_RECURSE SGF_CPU_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/pipeline/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/eval/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/export/*_test.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/*_test.cpp)
 list(FILTER SGF_CPU_TEST_SOURCES EXCLUDE REGEX "_gl_test\\.cpp$")
 file(GLOB SGF_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 list(FILTER SGF_TEST_SUPPORT_SOURCES EXCLUDE REGEX "/gl_[^/]*\\.cpp$")
@@ -33,7 +34,7 @@ if(SGF_CPU_TEST_SOURCES)
     add_executable(sgf_tests ${SGF_CPU_TEST_SOURCES})
     target_link_libraries(sgf_tests PRIVATE sgf_test_support sgf_core sgf_io sgf_synth sgf_recon sgf_eval
         sgf_graph sgf_gnn sgf_export sgf_pipeline nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
-        GTest::gtest_main)
+        opencv_core opencv_imgcodecs GTest::gtest_main)
     sgf_warnings(sgf_tests)
     add_dependencies(sgf_tests sgfusion)
     gtest_discover_tests(sgf_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)

@@ -66,6 +66,7 @@ RgbdFrame ReadFrameFiles(const FrameFilesSpec& spec, long long frame_number) {
                              ", expected " + SizeText(dk.width, dk.height));
     }
     frame.depth_m = DepthToMetres(raw, spec.depth_scale, spec.extra_invalid_depth);
+    CheckDepthUnits(frame.depth_m, spec.depth_scale, spec.depth_path, frame_number);
 
     const std::string color_path = FirstExisting(spec.color_paths);
     const ColorImage color = ReadColorImage(color_path, frame_number);

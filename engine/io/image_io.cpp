@@ -309,6 +309,19 @@ DepthImage DepthToMetres(const Depth16Image& raw, double units_per_metre,
     return out;
 }
 
+void CheckDepthUnits(const DepthImage& depth_m, double units_per_metre, const std::string& file,
+                     std::optional<long long> frame) {
+    float farthest = 0.0f;
+    for (const float d : depth_m.pixels()) farthest = std::max(farthest, d);
+    if (farthest == 0.0f || farthest >= kMinPlausibleFarthestDepthM) return;
+    char text[200];
+    std::snprintf(text, sizeof(text),
+                  "depth values are all below %.0f cm (farthest %.3f m at %g units per metre): "
+                  "depth in metres stored without scaling?",
+                  kMinPlausibleFarthestDepthM * 100.0f, farthest, units_per_metre);
+    throw InputError(file, frame, text);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Encoding
 // ---------------------------------------------------------------------------------------------

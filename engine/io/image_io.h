@@ -45,6 +45,16 @@ Depth16Image ReadDepthImage16(const std::string& path,
 DepthImage DepthToMetres(const Depth16Image& raw, double units_per_metre,
                          std::uint16_t extra_invalid_value = 0);
 
+/// Below this, the farthest valid pixel of a frame means the depth unit is wrong (no RGB-D
+/// sensor measures everything within 5 cm), metres.
+inline constexpr float kMinPlausibleFarthestDepthM = 0.05f;
+
+/// Throws InputError naming `file` and `frame` when `depth_m` has valid pixels but all of them
+/// are nearer than kMinPlausibleFarthestDepthM: depth in metres stored as plain integers
+/// (values 0..5) where `units_per_metre` units were expected. A frame without valid depth passes.
+void CheckDepthUnits(const DepthImage& depth_m, double units_per_metre, const std::string& file,
+                     std::optional<long long> frame);
+
 /// Encodes an RGB8 image as PNG.
 std::vector<std::uint8_t> EncodePng(const ColorImage& image);
 /// Encodes a 16-bit single-channel image as PNG.

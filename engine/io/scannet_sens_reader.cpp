@@ -282,7 +282,9 @@ private:
         for (std::size_t i = 0; i < d.size(); ++i) {
             d.data()[i] = static_cast<std::uint16_t>(raw[2 * i] | (raw[2 * i + 1] << 8));
         }
-        return DepthToMetres(d, info_.depth_scale);
+        DepthImage depth_m = DepthToMetres(d, info_.depth_scale);
+        CheckDepthUnits(depth_m, info_.depth_scale, info_.path, frame);
+        return depth_m;
     }
 
     std::int32_t color_compression_;

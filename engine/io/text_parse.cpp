@@ -92,7 +92,11 @@ Eigen::Matrix3d ReadMatrix3(const std::string& path) {
 }
 
 Eigen::Matrix3d ReadCameraMatrix(const std::string& path) {
-    const std::vector<double> v = ParseNumbers(ReadTextFile(path), path);
+    return ParseCameraMatrix(ReadTextFile(path), path);
+}
+
+Eigen::Matrix3d ParseCameraMatrix(const std::string& text, const std::string& path) {
+    const std::vector<double> v = ParseNumbers(text, path);
     if (v.size() == 16) return MatrixFromRowMajor4(v).topLeftCorner<3, 3>();
     if (v.size() != 9) {
         throw InputError(path, std::nullopt,

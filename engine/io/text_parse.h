@@ -48,6 +48,9 @@ Eigen::Matrix3d ReadMatrix3(const std::string& path);
 /// A camera matrix file: 9 numbers (3x3) or 16 numbers (4x4, K is the top-left 3x3).
 Eigen::Matrix3d ReadCameraMatrix(const std::string& path);
 
+/// ReadCameraMatrix on text already read from `file` (named in errors).
+Eigen::Matrix3d ParseCameraMatrix(const std::string& text, const std::string& file);
+
 /// Intrinsics of a `width` x `height` image from camera matrix `K`. Throws InputError naming
 /// `file` when the focal lengths are not finite and positive or the principal point is not finite.
 CameraIntrinsics IntrinsicsFromK(const Eigen::Matrix3d& K, int width, int height,

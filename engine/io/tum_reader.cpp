@@ -254,6 +254,7 @@ protected:
                                  ", expected " + SizeText(dk.width, dk.height));
         }
         frame.depth_m = DepthToMetres(raw, kDepthScale);
+        CheckDepthUnits(frame.depth_m, kDepthScale, f.depth_path, raw_index);
         const ColorImage color = ReadColorImage(f.color_path, raw_index);
         const CameraIntrinsics& ck = info_.color_intrinsics;
         if (color.width() != ck.width || color.height() != ck.height) {
