@@ -6,6 +6,11 @@ project(SceneGraphFusion VERSION 0.1.0 LANGUAGES C CXX)
 # ---------------------------------------------------------------------------------------------
 option(SGF_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SGF_WERROR "Treat warnings in project code as errors" ON)
+# `make sanitize` and `make fuzz` (clang, their own build folders): SGF_SANITIZE is a
+# -fsanitize= list ("address,undefined" or "thread"); SGF_FUZZ builds the libFuzzer harnesses of
+# tests/fuzz with address and undefined-behaviour checks.
+set(SGF_SANITIZE "" CACHE STRING "sanitizers for every target: address,undefined | thread")
+option(SGF_FUZZ "Build the libFuzzer harnesses (tests/fuzz, clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,6 +18,20 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
     set(CMAKE_BUILD_TYPE Release)
+endif()
+
+if(SGF_FUZZ)
+    set(SGF_SANITIZE "address,undefined")
+    add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(SGF_SANITIZE)
+    # Line tables and frame pointers for the reports (full -g only slows the build); O1 keeps the
+    # runs fast. UB stops the program (no recovery), so a finding fails the test.
+    add_compile_options(-fsanitize=${SGF_SANITIZE} -fno-omit-frame-pointer -gline-tables-only -O1)
+    add_link_options(-fsanitize=${SGF_SANITIZE})
+    if(SGF_SANITIZE MATCHES "undefined")
+        add_compile_options(-fno-sanitize-recover=undefined)
+    endif()
 endif()
 
 find_program(SGF_CCACHE ccache)
@@ -87,4 +106,7 @@ add_subdirectory(app)
 if(SGF_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
+endif()
+if(SGF_FUZZ)
+    add_subdirectory(tests/fuzz)
 endif()
