@@ -91,8 +91,7 @@ TEST(BadFrameFilesTest, FloatDepthInMetres) {
     std::vector<std::uint8_t> tiff;
     cv::imencode(".tiff", cv::Mat(48, 64, CV_32FC1, cv::Scalar(1.5f)), tiff);
     WriteFileBytes((seq / "frame-000002.depth.png").string(), tiff);
-    EXPECT_TRUE(
-        FrameTwoFails(dir, seq, "frame-000002.depth.png", "not a PNG or PGM depth image"));
+    EXPECT_TRUE(FrameTwoFails(dir, seq, "frame-000002.depth.png", "not a PNG or PGM depth image"));
 }
 
 TEST(BadFrameFilesTest, MissingFrameInTheMiddle) {
