@@ -6,7 +6,7 @@ SHARED     ?= ../shared
 SAMPLE     := $(SHARED)/data/7scenes-redkitchen-50
 SGFUSION   := $(BUILD_DIR)/app/sgfusion
 
-.PHONY: all deps configure build demo test screenshots format format-check clean
+.PHONY: all deps configure build demo test sanitize fuzz long-run screenshots format format-check clean
 
 all: build
 
@@ -41,6 +41,21 @@ demo: build
 test: build
 	cd $(BUILD_DIR) && xvfb-run -a -s "-screen 0 1280x1024x24" ctest --output-on-failure -j $(JOBS)
 
+# Unit tests of core, io, recon, graph, export under ASan + UBSan, then `run` and `export --list
+# --jobs 2` under TSan on generated scenes (clang, build-asan and build-tsan; scripts/sanitize.sh
+# says what is left out and why).
+sanitize: build
+	JOBS=$(JOBS) SGFUSION=$(SGFUSION) bash scripts/sanitize.sh
+
+# Every libFuzzer harness of tests/fuzz for FUZZ_SECONDS each (5; about 80 s in all, build aside).
+fuzz: deps
+	JOBS=$(JOBS) bash scripts/fuzz.sh
+
+# A 5000-frame multi-room sequence end to end: per-frame time, map size and memory
+# (out/long-run/summary.txt; figures in docs/BENCHMARKS.md). Not part of CI (about an hour).
+long-run: build
+	SGFUSION=$(SGFUSION) bash scripts/long-run.sh
+
 # The README's pictures, made by the project's own commands.
 screenshots: build
 	$(SGFUSION) snapshot $(SAMPLE) --out screenshots/demo-snapshot.png
@@ -61,4 +76,4 @@ format-check:
 	git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror
 
 clean:
-	rm -rf $(BUILD_DIR) out
+	rm -rf $(BUILD_DIR) build-asan build-tsan build-fuzz out

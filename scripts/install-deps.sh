@@ -8,6 +8,8 @@ cd "$(dirname "$0")/.."
 
 packages=(
     build-essential cmake ninja-build pkg-config ccache clang-format
+    clang-14 libclang-rt-14-dev llvm-14   # make sanitize / make fuzz: sanitizers, libFuzzer, symbolizer
+    time                   # /usr/bin/time -v: peak memory of make long-run
     libeigen3-dev          # Eigen 3.4
     libopencv-dev          # OpenCV 4.6 (codecs, imgproc)
     libglfw3-dev           # GLFW 3.3 (window context of the viewer)

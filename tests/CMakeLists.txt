@@ -40,6 +40,24 @@ if(SGF_CPU_TEST_SOURCES)
     gtest_discover_tests(sgf_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
 endif()
 
+# `make sanitize` (SGF_SANITIZE set, scripts/sanitize.sh): the unit tests of the modules below
+# LibTorch (core, io, recon, graph, export) in one executable, so the ASan + UBSan build compiles
+# only those modules. gnn, eval and pipeline link LibTorch and are left out, and with them the
+# command-line tests (they need the whole sgfusion); the fuzzers run the parsers under ASan.
+if(SGF_SANITIZE)
+    file(GLOB SGF_SANITIZE_TEST_SOURCES CONFIGURE_DEPENDS
+        ${CMAKE_CURRENT_SOURCE_DIR}/engine/core/*_test.cpp
+        ${CMAKE_CURRENT_SOURCE_DIR}/engine/io/*_test.cpp
+        ${CMAKE_CURRENT_SOURCE_DIR}/engine/recon/*_test.cpp
+        ${CMAKE_CURRENT_SOURCE_DIR}/engine/graph/*_test.cpp
+        ${CMAKE_CURRENT_SOURCE_DIR}/engine/export/*_test.cpp)
+    list(FILTER SGF_SANITIZE_TEST_SOURCES EXCLUDE REGEX "graph_sample_test\\.cpp$")
+    add_executable(sgf_sanitize_tests ${SGF_SANITIZE_TEST_SOURCES})
+    target_link_libraries(sgf_sanitize_tests PRIVATE sgf_test_support sgf_core sgf_io sgf_recon
+        sgf_graph sgf_export nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF GTest::gtest_main)
+    sgf_warnings(sgf_sanitize_tests)
+endif()
+
 file(GLOB_RECURSE SGF_GL_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/render/*_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/engine/synth/*_gl_test.cpp
