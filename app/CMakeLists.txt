@@ -4,6 +4,7 @@ add_executable(sgfusion
     eval_command.cpp
     export_batch.cpp
     export_command.cpp
+    frame_log.cpp
     run_command.cpp
     info_command.cpp
     snapshot_command.cpp

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "app/command.h"
+#include "app/frame_log.h"
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
 #include "engine/core/interrupt.h"
@@ -28,7 +29,8 @@ struct RunArgs {
     std::string model;
     io::SourceOptions source;
     PipelineOptions pipeline;
-    bool sync = false;  // the only mode so far: the threaded runner is a later issue
+    bool sync = false;      // the only mode so far: the threaded runner is a later issue
+    std::string frame_log;  // --frame-log CSV (app/frame_log.h)
 };
 
 std::vector<std::uint8_t> Bytes(const std::string& text) { return {text.begin(), text.end()}; }
@@ -47,10 +49,12 @@ int RunRun(const RunArgs& args) {
 
     pipeline::Pipeline pipe(params);
     pipeline::SequenceRunResult run;
+    FrameLog frame_log(args.frame_log);
     {
         FrameProgress progress;
-        run = pipeline::RunSequence(*source, pipe, [&progress](std::size_t done, std::size_t n) {
+        run = pipeline::RunSequence(*source, pipe, [&](std::size_t done, std::size_t n) {
             progress.Show("run", done, n);
+            frame_log.Record(done, pipe);
         });
     }
     if (run.timings.size() == 0) throw InputError(args.path, std::nullopt, "no readable frames");
@@ -67,6 +71,8 @@ int RunRun(const RunArgs& args) {
                                    predictions ? &*predictions : nullptr))},
         {(dir / "timing.json").string(), Bytes(run.timings.ToJson())},
     });
+
+    frame_log.Write();
 
     const pipeline::StageSummary total = run.timings.Summary(pipeline::kStageNames.size() - 1);
     std::cout << fmt::format(
@@ -97,6 +103,8 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--model", args->model, "model (X.pt or X.json; default: the shipped one)")
         ->excludes(no_gnn);
     cmd->add_flag("--sync", args->sync, "process synchronously on one thread (the default now)");
+    cmd->add_option("--frame-log", args->frame_log,
+                    "also write a CSV row per frame: time, map size, memory (long runs)");
     AddSourceOptions(*cmd, args->source);
     cmd->callback([args, &run] { run = [args] { return RunRun(*args); }; });
 }
