@@ -40,6 +40,15 @@ int CollectError(char* message) {
     return 0;
 }
 
+// One context for the process, made on first use (under the lock) and never freed: Graphviz
+// 2.42's pango plugin keeps a pointer to the last font name it measured, which belongs to the
+// context, so after gvFreeContext the next context's first label read freed memory
+// (heap-use-after-free found by AddressSanitizer in `make sanitize`).
+GVC_t* GraphvizContext() {
+    static GVC_t* const gvc = gvContext();
+    return gvc;
+}
+
 char* C(const std::string& s) { return const_cast<char*>(s.c_str()); }
 
 void Set(void* object, const std::string& name, const std::string& value) {
@@ -331,10 +340,10 @@ GraphPictures DrawGraph(const ResultScene& scene, const GraphPictureOptions& opt
     GraphvizErrors().clear();
     agseterrf(&CollectError);
     agseterr(AGERR);  // warnings (font fallbacks and the like) are not failures
-    GVC_t* gvc = gvContext();
+    GVC_t* gvc = GraphvizContext();
     if (!gvc) Graph::Fail("graph.svg", "no Graphviz context");
     GraphPictures out;
-    try {
+    {
         // One layout for both pictures: a second layout in the same process comes out
         // differently from run to run in Graphviz 2.43 (state kept between layouts), and the
         // PNG stays at Graphviz's 96 dpi because dpi is read at layout time and would scale
@@ -346,11 +355,7 @@ GraphPictures DrawGraph(const ResultScene& scene, const GraphPictureOptions& opt
         out.svg = graph.Render("svg");
         const std::string png = graph.Render("png");
         out.png.assign(png.begin(), png.end());
-    } catch (...) {
-        gvFreeContext(gvc);
-        throw;
     }
-    gvFreeContext(gvc);
     return out;
 }
 
