@@ -46,6 +46,7 @@ public:
     /// Fills `out` from `frame` (depth in metres, colour registered to depth).
     void Process(const RgbdFrame& frame, FrameGeometry* out);
     /// Depth of pyramid level `level` of the last frame (0 = input), levels <= working level.
+    /// Level 0 is the last frame's own depth image: valid only while that frame lives.
     const DepthImage& LevelDepth(int level) const;
 
 private:

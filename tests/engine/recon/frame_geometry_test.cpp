@@ -47,7 +47,10 @@ TEST(ReconPyramidTest, WorkingLevelSizesAndIntrinsics) {
         params.working_level = level;
         FramePreprocessor pre(params);
         FrameGeometry g;
-        pre.Process(PlaneFrame({0.0, 0.0, -1.0}, -2.0), &g);
+        // Level 0 of LevelDepth is the frame itself: it must outlive the call (a temporary here
+        // was a stack-use-after-scope, found by make sanitize).
+        const RgbdFrame frame = PlaneFrame({0.0, 0.0, -1.0}, -2.0);
+        pre.Process(frame, &g);
         EXPECT_EQ(g.width(), 640 >> level);
         EXPECT_EQ(g.height(), 480 >> level);
         EXPECT_NEAR(g.intrinsics.fx, 525.0 / (1 << level), 1e-9);
