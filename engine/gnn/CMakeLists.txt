@@ -6,3 +6,9 @@ sgf_add_module(gnn
         network.cpp
     PUBLIC_DEPS sgf_core sgf_graph
     PRIVATE_DEPS sgf_io sgf_torch nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# LibTorch 1.13's headers do not compile as C++20 with clang 14 (std::vector of the incomplete
+# c10::IValue in constexpr contexts): the clang builds of `make sanitize` compile this one file
+# as C++17, which it is written in.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set_source_files_properties(network.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+endif()
