@@ -38,9 +38,13 @@ configure build-tsan thread -DSGF_BUILD_TESTS=OFF
 cmake --build build-tsan -j "$JOBS" --target sgfusion
 work=build-tsan/work
 rm -rf "$work" && mkdir -p "$work"
+# The sequence comes from the Release build: generating it under TSan would only add Mesa's
+# uninstrumented llvmpipe threads.
 "$SGFUSION" synth --out "$work/synth" --scenes 2 --seed 1 --frames 60 >/dev/null
 printf '%s\n' "$work/synth/scene_0000" "$work/synth/scene_0001" >"$work/scans.txt"
-export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+# Suppressed: reports inside uninstrumented Debian libraries only (GDAL, fontconfig, glib, pango;
+# see the file for each).
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan-suppressions.txt"
 export OPENCV_FOR_THREADS_NUM=1 OMP_NUM_THREADS=1
 build-tsan/app/sgfusion run "$work/synth/scene_0000" --out "$work/run" --no-gnn
 build-tsan/app/sgfusion export --list "$work/scans.txt" --out "$work/batch" --jobs 2 --no-gnn
