@@ -52,7 +52,8 @@ fuzz: deps
 	JOBS=$(JOBS) bash scripts/fuzz.sh
 
 # A 5000-frame multi-room sequence end to end: per-frame time, map size and memory
-# (out/long-run/summary.txt; figures in docs/BENCHMARKS.md). Not part of CI (about an hour).
+# (out/long-run/summary.txt; figures in docs/BENCHMARKS.md). Not part of CI (estimated 10 minutes
+# on a quiet 2-core machine).
 long-run: build
 	SGFUSION=$(SGFUSION) bash scripts/long-run.sh
 
