@@ -13,8 +13,10 @@
 #include <optional>
 
 #include "app/command.h"
+#include "app/frame_log.h"
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
+#include "engine/core/interrupt.h"
 #include "engine/export/export_set.h"
 #include "engine/gnn/model.h"
 #include "engine/pipeline/pipeline.h"
@@ -36,6 +38,7 @@ struct RunArgs {
     float weight_cap = 100.0f;
     bool history = false;
     int graph_every = 0;
+    std::string frame_log;  // --frame-log CSV (app/frame_log.h)
 };
 
 /// timing.json: the stage times plus the prediction updates' figures.
@@ -66,6 +69,7 @@ std::vector<std::uint8_t> Bytes(const std::string& text) { return {text.begin(),
 
 int RunRun(const RunArgs& args) {
     const pipeline::PipelineParams params = MakePipelineParams(args.pipeline);
+    InstallInterruptHandlers();  // Ctrl-C stops between frames and writes, exit status 130
 
     auto source = io::OpenFrameSource(args.path, args.source);
     pipeline::PrepareOutputDir(args.out);
@@ -99,11 +103,16 @@ int RunRun(const RunArgs& args) {
     if (args.graph_every > 0) std::filesystem::create_directories(dir / "graphs");
 
     pipeline::SequenceRunResult run;
+    FrameLog frame_log(args.frame_log);
     {
         FrameProgress progress;
         run = pipeline::RunSequence(
             *source, runner,
-            [&progress](std::size_t done, std::size_t n) { progress.Show("run", done, n); }, every);
+            [&](std::size_t done, std::size_t n) {
+                progress.Show("run", done, n);
+                frame_log.Record(done, pipe);
+            },
+            every);
     }
     if (run.timings.size() == 0) throw InputError(args.path, std::nullopt, "no readable frames");
 
@@ -116,6 +125,8 @@ int RunRun(const RunArgs& args) {
                                    predictions ? &*predictions : nullptr))},
         {(dir / "timing.json").string(), Bytes(TimingJson(run, runner))},
     });
+
+    frame_log.Write();
 
     const pipeline::StageSummary total = run.timings.Summary(pipeline::kStageNames.size() - 1);
     std::cout << fmt::format(
@@ -158,6 +169,8 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--graph-every", args->graph_every,
                     "also write graphs/graph_NNNNNN.json after every K-th frame (K > 0)")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--frame-log", args->frame_log,
+                    "also write a CSV row per frame: time, map size, memory (long runs)");
     AddSourceOptions(*cmd, args->source);
     cmd->callback([args, &run] { run = [args] { return RunRun(*args); }; });
 }
