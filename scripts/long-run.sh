@@ -3,7 +3,7 @@
 # so ROOMS scenes of FRAMES/ROOMS frames each are chained into one ScanNet-layout sequence, room k
 # shifted by k * 20 m along x (rooms side by side; the camera walks through them in turn and
 # jumps from the last frame of one room to the first of the next, as through a door). `sgfusion
-# run` (network on the final graph, as the command does today) goes over it with --frame-log;
+# run` (the online pipeline: the network in its own thread) goes over it with --frame-log;
 # /usr/bin/time gives the peak RSS. Summary: scripts/long_run_summary.py, written to
 # out/long-run/summary.txt (the figures of docs/BENCHMARKS.md).
 set -euo pipefail
