@@ -116,14 +116,15 @@ TEST(ViewScriptTest, AScriptedSessionShowsTheSelectedNodeAsThePipelineSeesIt) {
     EXPECT_GT(CountHighlight(window), 300);
     EXPECT_GT(MeanDiff(plain, segment), 5.0);
 
-    // The shown state of the selection is the pipeline's: `sgfusion run` on the same 40 frames
+    // The shown state of the selection is the pipeline's: `sgfusion run --sync` (the viewer runs
+    // the online pipeline inline too) on the same 40 frames
     // reports the same segment with the same surfels and the same predicted class.
     const nlohmann::json sel = ReadJson(dir / "selection.json");
     EXPECT_EQ(sel["frame"], 39);
     EXPECT_EQ(sel["predicted_frame"], 39);
     EXPECT_EQ(sel["mode"], "semantic");
     ASSERT_TRUE(sel["selected"].is_object()) << sel.dump();
-    ASSERT_EQ(RunSgfusion("run " + scene + " --out " + (dir / "run").string()).status, 0);
+    ASSERT_EQ(RunSgfusion("run " + scene + " --sync --out " + (dir / "run").string()).status, 0);
     const nlohmann::json graph = ReadJson(dir / "run" / "graph.json");
     int largest_id = 0, largest_surfels = 0;
     nlohmann::json match;
