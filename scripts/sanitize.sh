@@ -6,9 +6,10 @@
 # Left out, and why: the ASan/UBSan tests are those of core, io, recon, graph and export
 # (sgf_sanitize_tests, tests/CMakeLists.txt); gnn, eval and pipeline link LibTorch (not
 # instrumented, and its one translation unit is the slowest to build), and the command-line tests
-# need all of sgfusion. The parsers run under ASan + UBSan in `make fuzz` as well. Under TSan the
-# network is left out (--no-gnn: LibTorch's thread pool is not instrumented and would give false
-# reports) and OpenCV runs on one thread. Leak detection is off in the unit tests (Graphviz and
+# need all of sgfusion. The parsers run under ASan + UBSan in `make fuzz` as well. Under TSan
+# `run` goes once without and once with the network in its GNN thread (LibTorch pinned to one
+# intra-op thread, so its own pool is idle; LibTorch is not instrumented, the hand-over between
+# our threads is), and OpenCV runs on one thread. Leak detection is off in the unit tests (Graphviz and
 # fontconfig keep allocations until exit); the fuzzers keep it on.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -47,5 +48,9 @@ printf '%s\n' "$work/synth/scene_0000" "$work/synth/scene_0001" >"$work/scans.tx
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan-suppressions.txt"
 export OPENCV_FOR_THREADS_NUM=1 OMP_NUM_THREADS=1
 build-tsan/app/sgfusion run "$work/synth/scene_0000" --out "$work/run" --no-gnn
+# The online pipeline with the shipped network in its own thread (PipelineRunner: mailbox,
+# merges of results computed on older graphs). LibTorch itself is not instrumented; our side of
+# the hand-over is.
+build-tsan/app/sgfusion run "$work/synth/scene_0000" --out "$work/run-gnn"
 build-tsan/app/sgfusion export --list "$work/scans.txt" --out "$work/batch" --jobs 2 --no-gnn
-echo "sanitize: TSan run and export --jobs 2 clean; total $(( $(date +%s) - start )) s"
+echo "sanitize: TSan run (with and without the GNN thread) and export --jobs 2 clean; total $(( $(date +%s) - start )) s"
