@@ -20,6 +20,7 @@
 #include "engine/core/point_cloud.h"
 #include "engine/io/image_io.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/pipeline_runner.h"
 #include "engine/pipeline/run_outputs.h"
 #include "engine/pipeline/scene_snapshot.h"
 #include "engine/render/orbit_camera.h"
@@ -99,13 +100,17 @@ render::RenderView MakeView(const SnapshotArgs& args, const Pose& first_pose,
     return view;
 }
 
-// The Pipeline after the frames up to `args.frame` (all without it), with the network's
-// prediction for that state, as a snapshot: what the viewer shows at rest on that frame.
+// The online pipeline (`run --sync`: the network inline, fused predictions) after the frames up
+// to `args.frame` (all without it), as a snapshot: what the viewer shows at rest on that frame.
 std::shared_ptr<pipeline::SceneSnapshot> MapSnapshot(io::FrameSource& source,
                                                      const SnapshotArgs& args,
                                                      const gnn::Model* model,
                                                      const SnapshotSink& sink = nullptr) {
-    pipeline::Pipeline pipe(MakePipelineParams(args.pipeline));
+    pipeline::OnlineParams online;
+    online.sync = true;
+    online.history = true;
+    pipeline::PipelineRunner runner(MakePipelineParams(args.pipeline), model, online);
+    const pipeline::Pipeline& pipe = runner.pipeline();
     pipeline::SnapshotContext ctx;
     ctx.total_frames = source.Size();
     std::optional<RgbdFrame> last;
@@ -116,12 +121,11 @@ std::shared_ptr<pipeline::SceneSnapshot> MapSnapshot(io::FrameSource& source,
         ctx.timings = timings;
         std::optional<pipeline::GraphPredictions> p;
         if (model != nullptr && ctx.frame >= 0) {
-            const auto start = std::chrono::steady_clock::now();
-            p = pipeline::PredictGraph(pipe.map(), pipe.graph(), *model);
-            ctx.gnn_ms =
-                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                    .count();
-            ctx.predicted_frame = ctx.frame;
+            p = runner.Predictions();
+            if (!runner.updates().empty()) {
+                ctx.gnn_ms = runner.updates().back().stats.total_ms;
+                ctx.predicted_frame = runner.updates().back().merged_at - 1;
+            }
         }
         auto snap = pipeline::MakeSceneSnapshot(pipe, p ? &*p : nullptr, ctx);
         if (args.ui && !snap->model_id.empty()) ui::AddGraphLayout(*snap);
@@ -130,7 +134,7 @@ std::shared_ptr<pipeline::SceneSnapshot> MapSnapshot(io::FrameSource& source,
     for (std::size_t i = 0; i < source.Size(); ++i) {
         RgbdFrame frame = source.Read(i);
         if (args.frame >= 0 && frame.index.value() > args.frame) break;
-        timings = pipe.Step(frame).timings;
+        timings = runner.Step(frame).timings;
         ctx.trajectory.push_back(frame.T_camera_to_world);
         last = std::move(frame);
         if (sink && i % static_cast<std::size_t>(args.every) == 0) sink(*snapshot());
