@@ -20,6 +20,15 @@ int Argmax(const std::array<float, N>& row) {
     return static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
 }
 
+/// The nodes the network sees: those with at least min_surfels stable surfels.
+std::set<SegmentId> NetworkNodes(const graph::SceneGraph& g) {
+    std::set<SegmentId> nodes;
+    for (const auto& [id, p] : g.nodes()) {
+        if (p.surfel_count >= g.params().min_surfels) nodes.insert(id);
+    }
+    return nodes;
+}
+
 }  // namespace
 
 gnn::UpdateInput BuildUpdateInput(const Pipeline& pipe, const std::vector<SegmentId>& fed,
@@ -28,10 +37,7 @@ gnn::UpdateInput BuildUpdateInput(const Pipeline& pipe, const std::vector<Segmen
     gnn::UpdateInput in;
     in.graph_version = g.version();
     in.frame = pipe.frames();
-    std::set<SegmentId> nodes;
-    for (const auto& [id, p] : g.nodes()) {
-        if (p.surfel_count >= g.params().min_surfels) nodes.insert(id);
-    }
+    const std::set<SegmentId> nodes = NetworkNodes(g);
     in.nodes.assign(nodes.begin(), nodes.end());
     std::vector<SegmentId> feed;
     for (SegmentId id : fed) {
@@ -182,10 +188,7 @@ void PipelineRunner::MergeOutput(const gnn::UpdateOutput& out, GnnUpdateRecord r
                         out.frame);
     }
     // The fused state follows the current graph.
-    std::set<SegmentId> nodes;
-    for (const auto& [id, p] : g.nodes()) {
-        if (p.surfel_count >= g.params().min_surfels) nodes.insert(id);
-    }
+    const std::set<SegmentId> nodes = NetworkNodes(g);
     std::set<graph::SegmentPair> edges;
     for (const auto& [a, b] : g.Edges()) {
         edges.insert({a, b});
@@ -209,10 +212,8 @@ bool PipelineRunner::StartUpdate() {
     graph::SceneGraph& g = pipe_.graph();
     std::set<SegmentId> fed(force_feed_.begin(), force_feed_.end());
     for (SegmentId id : g.DueSegments()) fed.insert(id);
-    for (const auto& [id, p] : g.nodes()) {
-        if (p.surfel_count >= g.params().min_surfels && predictor_nodes_.count(id) == 0) {
-            fed.insert(id);
-        }
+    for (SegmentId id : NetworkNodes(g)) {
+        if (predictor_nodes_.count(id) == 0) fed.insert(id);
     }
     if (fed.empty() && g.version() == last_version_) return false;
     gnn::UpdateInput in = BuildUpdateInput(pipe_, {fed.begin(), fed.end()}, model_->config().points,
