@@ -10,7 +10,7 @@ SGFUSION   := $(BUILD_DIR)/app/sgfusion
 export CCACHE_BASEDIR  := $(CURDIR)
 export CCACHE_NOHASHDIR := 1
 
-.PHONY: all deps configure build demo test sanitize fuzz long-run screenshots format format-check clean
+.PHONY: all deps configure build demo test sanitize fuzz long-run viewer-fps screenshots format format-check clean
 
 all: build
 
@@ -60,6 +60,11 @@ fuzz: deps
 # on a quiet 2-core machine).
 long-run: build
 	SGFUSION=$(SGFUSION) bash scripts/long-run.sh
+
+# The viewer's UI frame rate while the demo scene plays, in a real window under Xvfb
+# (out/viewer-fps/summary.txt; figures in docs/BENCHMARKS.md). Not part of CI (30 s).
+viewer-fps: build
+	SGFUSION=$(SGFUSION) bash scripts/viewer-fps.sh
 
 # The README's pictures, made by the project's own commands.
 screenshots: build

@@ -14,6 +14,7 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/pipeline_runner.h"
 #include "engine/pipeline/run_outputs.h"
+#include "ui/scene_view.h"
 
 namespace sgf::ui {
 namespace {
@@ -335,6 +336,7 @@ void EngineWorker::Run() {
                 ctx.predicted_frame = s.predicted_frame;
                 std::shared_ptr<pipeline::SceneSnapshot> snap = pipeline::MakeSceneSnapshot(
                     *s.pipe, s.predictions ? &*s.predictions : nullptr, std::move(ctx));
+                MakeDisplayImages(snap->images);
                 if (options_.graph_layout && (predict_now || at_rest)) {
                     AddGraphLayout(*snap, s.layout);
                     s.layout = snap->graph_layout;

@@ -126,7 +126,10 @@ void DrawStatsPanel(ViewerState& state, const pipeline::SceneSnapshot& snap,
     ImGui::Text("GNN          %6.1f ms", snap.gnn_ms);
     ImGui::Text("UI %.0f fps, engine %.1f fps",
                 state.has_engine ? state.ui_fps : ImGui::GetIO().Framerate, state.engine_fps);
-    if (state.has_engine) ImGui::Text("3D view %.1f ms", state.view_ms);  // a clock: live only
+    if (state.has_engine) {  // clocks: live only
+        ImGui::Text("3D view %.1f ms at %.0f%%, panels %.1f ms", state.view_ms,
+                    100.0 * state.view_scale, state.panels_ms);
+    }
     ImGui::Text("%zu stable of %zu surfels", snap.surfels.size(), snap.map_surfels);
     ImGui::Text("%zu segments, %zu edges", snap.segments.size(), snap.edges.size());
     if (snap.model_id.empty()) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 namespace sgf::ui {
 namespace {
@@ -67,8 +68,9 @@ Rgb8 RampColor(float t) {
     const int k = std::min(2, static_cast<int>(x));
     const float f = x - static_cast<float>(k);
     auto mix = [&](int c) {
-        return static_cast<std::uint8_t>(
-            std::lround(kStops[k][c] * (1 - f) + kStops[k + 1][c] * f));
+        // Rounds half up like std::lround on these non-negative values, without its cost (it
+        // runs for every pixel of the timeline's depth picture).
+        return static_cast<std::uint8_t>(kStops[k][c] * (1 - f) + kStops[k + 1][c] * f + 0.5f);
     };
     return {mix(0), mix(1), mix(2)};
 }
@@ -217,6 +219,34 @@ void DrawGraph(render::Renderer& renderer, const pipeline::SceneSnapshot& snap,
 }
 
 }  // namespace
+
+void MakeDisplayImages(pipeline::SnapshotFrameImages& images) {
+    const DepthImage& d = images.depth_m;
+    if (images.depth_display.empty() && !d.empty()) {
+        ColorImage depth(d.width(), d.height());
+        for (int y = 0; y < d.height(); ++y) {
+            for (int x = 0; x < d.width(); ++x) {
+                const float z = d.at(x, y);
+                depth.at(x, y) = z <= 0.0f ? Rgb8{0, 0, 0} : RampColor(1.0f - z / 5.0f);
+            }
+        }
+        images.depth_display = std::move(depth);
+    }
+    const Image<int>& s = images.segment_ids;
+    if (images.segments_display.empty() && !s.empty()) {
+        ColorImage seg(s.width(), s.height());
+        std::unordered_map<int, Rgb8> colors;  // a few hundred segments over many pixels
+        for (int y = 0; y < s.height(); ++y) {
+            for (int x = 0; x < s.width(); ++x) {
+                const int id = s.at(x, y);
+                auto it = colors.find(id);
+                if (it == colors.end()) it = colors.emplace(id, IdColor(id)).first;
+                seg.at(x, y) = it->second;
+            }
+        }
+        images.segments_display = std::move(seg);
+    }
+}
 
 render::SurfelCloud BuildSurfelCloud(const pipeline::SceneSnapshot& snap,
                                      const SceneViewOptions& options, int stride) {

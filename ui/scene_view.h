@@ -52,6 +52,9 @@ struct SceneViewOptions {
 Rgb8 IdColor(std::int64_t id);
 /// Colour of scalar `t` in [0,1] on a blue-green-yellow ramp.
 Rgb8 RampColor(float t);
+/// Fills `images.depth_display` and `images.segments_display` (the timeline's depth and
+/// frame-segment pictures) from the depth and segment images, if not made yet.
+void MakeDisplayImages(pipeline::SnapshotFrameImages& images);
 /// Colour of stable surfel `i` of `snap` in `mode`.
 Rgb8 SurfelColor(const pipeline::SceneSnapshot& snap, std::size_t i, ColorMode mode);
 /// Display colour of a graph node (its class, or its segment colour without a prediction).

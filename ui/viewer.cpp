@@ -3,6 +3,7 @@
 #include <GLFW/glfw3.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "engine/core/error.h"
 #include "engine/io/image_io.h"
@@ -99,7 +101,7 @@ private:
             if (first) settle_ = 2;
             if (settle_-- > 0) return false;
             const bool view = a.size() == 2 && a[1] == "view";
-            io::WritePng(a[0], view ? frame.ReadView() : frame.ReadWindow());
+            io::WritePng(a[0], view ? frame.ReadView(snap, state) : frame.ReadWindow());
         } else if (c.name == "export") {
             // The export buttons; the engine thread writes the glTF and JSON, then reports.
             if (first) {
@@ -123,10 +125,12 @@ private:
         } else if (c.name == "dump-stats") {
             std::ofstream out(a[0]);
             out << fmt::format(
-                "{{\"ui_fps\": {:.2f}, \"engine_fps\": {:.2f}, \"view_ms\": {:.1f}, \"frame\": {}, "
-                "\"playing\": {}, "
+                "{{\"ui_fps\": {:.2f}, \"engine_fps\": {:.2f}, \"view_ms\": {:.1f}, \"view_scale\": {:.2f}, "
+                "\"cloud_ms\": {:.1f}, \"panels_ms\": {:.1f}, \"swap_ms\": {:.1f}, "
+                "\"frame_ms\": {:.1f}, \"frame\": {}, \"playing\": {}, "
                 "\"surfels\": {}, \"segments\": {}, \"edges\": {}}}\n",
-                state.ui_fps, state.engine_fps, state.view_ms, snap.frame,
+                state.ui_fps, state.engine_fps, state.view_ms, state.view_scale, state.cloud_ms, state.panels_ms,
+                state.swap_ms, state.frame_ms, snap.frame,
                 state.playing ? "true" : "false", snap.surfels.size(), snap.segments.size(),
                 snap.edges.size());
             if (!out) throw OutputError(a[0], "cannot write the stats");
@@ -203,7 +207,7 @@ void ApplyCommands(const UiCommands& c, const ViewerOptions& options, EngineWork
     try {
         if (c.export_view_png) {
             const std::string path = FramePng(options, "view", snap.frame);
-            io::WritePng(path, frame.ReadView());
+            io::WritePng(path, frame.ReadView(snap, state));
             state.status = "wrote " + path;
         }
         if (c.export_window_png) {
@@ -242,6 +246,17 @@ int RunViewer(const ViewerOptions& options) {
             frame_times.pop_front();
         }
         state.ui_fps = static_cast<double>(frame_times.size() - 1);
+        if (frame_times.size() > 2) {
+            std::vector<double> gaps;
+            for (std::size_t i = 1; i < frame_times.size(); ++i) {
+                gaps.push_back(
+                    std::chrono::duration<double, std::milli>(frame_times[i] - frame_times[i - 1])
+                        .count());
+            }
+            std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2),
+                             gaps.end());
+            state.frame_ms = gaps[gaps.size() / 2];
+        }
         const std::shared_ptr<const pipeline::SceneSnapshot> snap = engine.Latest();
         if (const std::string e = engine.Error(); !e.empty()) {
             throw std::runtime_error("engine: " + e);
@@ -257,7 +272,9 @@ int RunViewer(const ViewerOptions& options) {
             script->Advance(engine, state, frame, *snap);
             if (script->quit() || script->Done()) break;
         }
+        const Clock::time_point swap_start = Clock::now();
         window->SwapBuffers();
+        state.swap_ms = std::chrono::duration<double, std::milli>(Clock::now() - swap_start).count();
     }
     return 0;
 }

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 
 #include "ui/gl_texture.h"
 #include "ui/panels.h"
@@ -78,6 +79,16 @@ void ObserveSnapshot(ViewerState& state, const pipeline::SceneSnapshot& snap) {
 // ViewerFrame
 // =============================================================================================
 
+// (resolution scale, surfel stride) from full quality down; each level about 1.3x cheaper.
+struct MovingLevel {
+    double scale;
+    int stride;
+};
+constexpr MovingLevel kMovingLevels[] = {
+    {1.0, 1},  {0.85, 1}, {0.75, 1}, {0.75, 2}, {0.65, 2},  {0.6, 3},   {0.55, 4},  {0.5, 5},
+    {0.45, 6}, {0.4, 8},  {0.4, 10}, {0.35, 12}, {0.35, 16}, {0.3, 20}, {0.3, 24}, {0.25, 32}};
+constexpr int kNumMovingLevels = static_cast<int>(std::size(kMovingLevels));
+
 struct ViewerFrame::Impl {
     render::GlContext* context = nullptr;
     std::unique_ptr<render::Renderer> renderer;
@@ -95,7 +106,12 @@ struct ViewerFrame::Impl {
     SegmentId cloud_selected;
     int cloud_stride = 1;
     bool thin = false;           // the picture in the target is a thinned one
-    double ms_per_surfel = 0.0;  // measured cost of the last full or strided redraw
+    // While moving, the 3D picture is drawn at a level of kMovingLevels: every stride-th surfel
+    // (grown to cover the same area) at a fraction of the panel's resolution, scaled up when
+    // shown. Thinning cuts the per-surfel work, the resolution the fill rate (which thinning
+    // alone does not reduce). The level climbs while a redraw overruns the budget and comes
+    // down one step when it has room to spare.
+    int moving_level = 0;
     // What the 3D picture in the renderer's target shows: drawn again only when this changes, so
     // a still scene costs the panels alone.
     struct ViewKey {
@@ -148,21 +164,17 @@ void ViewerFrame::Impl::UploadFrameImages(const pipeline::SceneSnapshot& snap) {
     textures_frame = snap.frame;
     if (snap.images.color.empty()) return;
     color_tex.Upload(snap.images.color);
-    const DepthImage& d = snap.images.depth_m;
-    ColorImage depth(d.width(), d.height());
-    for (int y = 0; y < d.height(); ++y) {
-        for (int x = 0; x < d.width(); ++x) {
-            const float z = d.at(x, y);
-            depth.at(x, y) = z <= 0.0f ? Rgb8{0, 0, 0} : RampColor(1.0f - z / 5.0f);
-        }
+    // The engine thread colours them; a snapshot made elsewhere (headless) is coloured here.
+    const pipeline::SnapshotFrameImages* images = &snap.images;
+    pipeline::SnapshotFrameImages made;
+    if (images->depth_display.empty() || images->segments_display.empty()) {
+        made.depth_m = snap.images.depth_m;
+        made.segment_ids = snap.images.segment_ids;
+        MakeDisplayImages(made);
+        images = &made;
     }
-    depth_tex.Upload(depth);
-    const Image<int>& s = snap.images.segment_ids;
-    ColorImage seg(s.width(), s.height());
-    for (int y = 0; y < s.height(); ++y) {
-        for (int x = 0; x < s.width(); ++x) seg.at(x, y) = IdColor(s.at(x, y));
-    }
-    if (!seg.empty()) segment_tex.Upload(seg);
+    if (!images->depth_display.empty()) depth_tex.Upload(images->depth_display);
+    if (!images->segments_display.empty()) segment_tex.Upload(images->segments_display);
 }
 
 void ViewerFrame::Impl::HandleViewInput(ViewerState& state, const pipeline::SceneSnapshot& snap,
@@ -196,9 +208,12 @@ void ViewerFrame::Impl::HandleViewInput(ViewerState& state, const pipeline::Scen
         ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 0.0f).x == 0.0f &&
         ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 0.0f).y == 0.0f) {
         // A click: pick the segment under the cursor from the id buffer.
+        // The target may be a reduced-resolution picture (drawn while moving).
         const IdImage ids = renderer->ReadIds();
-        const int px = std::clamp(static_cast<int>(mx), 0, ids.width() - 1);
-        const int py = std::clamp(static_cast<int>(my), 0, ids.height() - 1);
+        const float sx = static_cast<float>(ids.width()) / static_cast<float>(layout.view_w);
+        const float sy = static_cast<float>(ids.height()) / static_cast<float>(layout.view_h);
+        const int px = std::clamp(static_cast<int>(mx * sx), 0, ids.width() - 1);
+        const int py = std::clamp(static_cast<int>(my * sy), 0, ids.height() - 1);
         const SegmentId picked(ids.at(px, py));
         state.view.selected = snap.Segment(picked) != nullptr ? picked : SegmentId();
         state.selected_edge.reset();
@@ -248,34 +263,51 @@ void ViewerFrame::Draw(const pipeline::SceneSnapshot& snap, ViewerState& state,
 
     const Impl::ViewKey key{snap.serial, state.view, view.T_camera_to_world.matrix(), layout.view_w,
                             layout.view_h};
-    // While the picture changes every frame (playing, dragging) a slow GL draws a thinned
-    // cloud that fits 20 ms; at rest every surfel.
+    // While the picture changes every frame (playing, dragging) a slow GL draws a thinned cloud
+    // at a reduced resolution that fits the budget; at rest every surfel at full resolution.
     const bool moving = state.playing || r.dragging;
     if (!(key == r.drawn) || snap.serial == 0 || (r.thin && !moving)) {
+        const double budget_ms = state.moving_budget_ms;
         const auto start = std::chrono::steady_clock::now();
-        int stride = 1;
-        if (moving && r.ms_per_surfel > 0.0) {
-            const double full_ms = r.ms_per_surfel * static_cast<double>(snap.surfels.size());
-            stride = std::clamp(static_cast<int>(std::ceil(full_ms / 20.0)), 1, 16);
-        }
+        const MovingLevel level = moving ? kMovingLevels[r.moving_level] : kMovingLevels[0];
+        const int stride = level.stride;
+        const double scale = level.scale;
         if (r.cloud_serial != snap.serial || snap.serial == 0 || r.cloud_mode != state.view.mode ||
             r.cloud_selected != state.view.selected || r.cloud_stride != stride) {
+            const auto cloud_start = std::chrono::steady_clock::now();
             r.cloud = BuildSurfelCloud(snap, state.view, stride);
+            state.cloud_ms = std::chrono::duration<double, std::milli>(
+                                 std::chrono::steady_clock::now() - cloud_start)
+                                 .count();
             r.cloud_stride = stride;
             r.cloud_serial = snap.serial;
             r.cloud_mode = state.view.mode;
             r.cloud_selected = state.view.selected;
         }
-        DrawSceneView(*r.renderer, view, snap, state.view, &r.cloud);
+        const render::RenderView drawn_view =
+            scale < 1.0 ? ViewFor(state, snap,
+                                  std::max(16, static_cast<int>(std::lround(layout.view_w * scale))),
+                                  std::max(16, static_cast<int>(std::lround(layout.view_h * scale))))
+                        : view;
+        const auto draw_start = std::chrono::steady_clock::now();
+        DrawSceneView(*r.renderer, drawn_view, snap, state.view, &r.cloud);
         glFinish();  // the time of the picture, not of queueing it
-        state.view_ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                .count();
-        if (!r.cloud.positions.empty()) {
-            r.ms_per_surfel = state.view_ms / static_cast<double>(r.cloud.positions.size());
+        const auto end = std::chrono::steady_clock::now();
+        state.view_ms = std::chrono::duration<double, std::milli>(end - start).count();
+        const double draw_ms = std::chrono::duration<double, std::milli>(end - draw_start).count();
+        if (moving) {
+            if (draw_ms > budget_ms) {
+                // Overrun: one level per 1.3x over budget, at least one.
+                const int up = std::max(
+                    1, static_cast<int>(std::log(draw_ms / budget_ms) / std::log(1.3)));
+                r.moving_level = std::min(kNumMovingLevels - 1, r.moving_level + up);
+            } else if (draw_ms < 0.6 * budget_ms) {
+                r.moving_level = std::max(0, r.moving_level - 1);
+            }
         }
+        state.view_scale = scale;
         r.drawn = key;
-        r.thin = stride > 1;  // drawn again in full once things come to rest
+        r.thin = stride > 1 || scale < 1.0;  // drawn again in full once things come to rest
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, width, height);
@@ -284,6 +316,7 @@ void ViewerFrame::Draw(const pipeline::SceneSnapshot& snap, ViewerState& state,
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     r.renderer->PresentAt(layout.view_x, layout.view_y, layout.view_w, layout.view_h, height);
 
+    const auto panels_start = std::chrono::steady_clock::now();
     r.UploadFrameImages(snap);
     const FrameTextures textures{&r.color_tex, &r.depth_tex, &r.segment_tex};
     DrawInspectorPanel(state, snap, layout);
@@ -295,9 +328,23 @@ void ViewerFrame::Draw(const pipeline::SceneSnapshot& snap, ViewerState& state,
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, width, height);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    glFinish();
+    state.panels_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - panels_start)
+            .count();
 }
 
-ColorImage ViewerFrame::ReadView() const { return impl_->renderer->ReadColor(); }
+ColorImage ViewerFrame::ReadView(const pipeline::SceneSnapshot& snap, const ViewerState& state) {
+    Impl& r = *impl_;
+    if (r.thin) {
+        const ViewerLayout layout = ComputeLayout(r.width, r.height);
+        const render::RenderView view = ViewFor(state, snap, layout.view_w, layout.view_h);
+        const render::SurfelCloud full = BuildSurfelCloud(snap, state.view, 1);
+        DrawSceneView(*r.renderer, view, snap, state.view, &full);
+        r.drawn = {};  // the window shows the reduced picture: the next frame draws afresh
+    }
+    return r.renderer->ReadColor();
+}
 ColorImage ViewerFrame::ReadWindow() const {
     return ReadDefaultFramebuffer(impl_->width, impl_->height);
 }

@@ -55,6 +55,12 @@ struct ViewerState {
     double engine_fps = 0.0;
     double ui_fps = 0.0;      ///< window frames drawn over the last second
     double view_ms = 0.0;     ///< time of the last 3D view redraw, milliseconds
+    double moving_budget_ms = 12.0;  ///< what a 3D redraw may take while playing or dragging
+    double view_scale = 1.0;  ///< resolution of the last 3D redraw, fraction of the panel's
+    double cloud_ms = 0.0;    ///< time of the last coloured-cloud rebuild, milliseconds
+    double panels_ms = 0.0;   ///< building and rendering the panels in the last frame, ms
+    double frame_ms = 0.0;    ///< median time between window frames over the last second, ms
+    double swap_ms = 0.0;     ///< waiting for the last buffer swap, ms
     bool has_engine = true;   ///< false: a still picture (headless), the timeline is inert
     float graph_zoom = 1.0f;  ///< graph panel scale on top of fitting the layout
     int slider_frame = 0;     ///< the seek slider's value while dragged
@@ -92,8 +98,9 @@ public:
     /// `delta_time_s` (the window takes its own clock).
     void Draw(const pipeline::SceneSnapshot& snap, ViewerState& state, UiCommands* commands,
               int width, int height, float delta_time_s = 1.0f / 60.0f);
-    /// The last 3D view picture.
-    ColorImage ReadView() const;
+    /// The 3D view of the last Draw over `snap` and `state` at the panel's full resolution with
+    /// every surfel: drawn again first when the last picture was a reduced one (while moving).
+    ColorImage ReadView(const pipeline::SceneSnapshot& snap, const ViewerState& state);
     /// The whole window as last drawn (call before swapping buffers).
     ColorImage ReadWindow() const;
 

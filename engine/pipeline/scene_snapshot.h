@@ -62,6 +62,10 @@ struct SnapshotFrameImages {
     ColorImage color;        ///< registered to depth
     DepthImage depth_m;      ///< metres, 0 invalid
     Image<int> segment_ids;  ///< working-level global segment per pixel, 0 none
+    /// False-colour pictures of depth_m and segment_ids for display. A front end fills them on
+    /// its engine thread so the drawing thread only uploads them; empty: not made yet.
+    ColorImage depth_display;
+    ColorImage segments_display;
 };
 
 /// Everything the viewer draws of one pipeline state. Plain data, no references into the engine.

@@ -9,6 +9,7 @@
 
 #include "engine/io/frame_source.h"
 #include "engine/pipeline/pipeline.h"
+#include "ui/scene_view.h"
 
 namespace sgf::ui {
 namespace {
@@ -69,6 +70,46 @@ TEST(EngineWorkerTest, StepSeekBackAndPlayReplayDeterministically) {
     EXPECT_EQ(snap->frame, 49);
     EXPECT_FALSE(engine.playing());
     EXPECT_EQ(snap->surfels.positions, Reference(50));
+}
+
+// The engine thread colours the timeline's depth and frame-segment pictures, so the drawing
+// thread only uploads them: black where depth is missing, the segment's id colour elsewhere.
+TEST(EngineWorkerTest, SnapshotsCarryTheTimelinePicturesReadyToUpload) {
+    EngineOptions options;
+    options.path = kSample;
+    options.frames_per_second = 0.0;
+    EngineWorker engine(options);
+    engine.Step(3);
+    WaitIdle(engine);
+    const auto snap = engine.Latest();
+    const pipeline::SnapshotFrameImages& im = snap->images;
+    ASSERT_FALSE(im.depth_m.empty());
+    ASSERT_EQ(im.depth_display.width(), im.depth_m.width());
+    ASSERT_EQ(im.depth_display.height(), im.depth_m.height());
+    ASSERT_EQ(im.segments_display.width(), im.segment_ids.width());
+    ASSERT_EQ(im.segments_display.height(), im.segment_ids.height());
+    int missing = 0, valid = 0, segmented = 0;
+    for (int y = 0; y < im.depth_m.height(); ++y) {
+        for (int x = 0; x < im.depth_m.width(); ++x) {
+            const Rgb8 c = im.depth_display.at(x, y);
+            if (im.depth_m.at(x, y) <= 0.0f) {
+                EXPECT_EQ(c, (Rgb8{0, 0, 0}));
+                ++missing;
+            } else {
+                EXPECT_NE(c, (Rgb8{0, 0, 0}));
+                ++valid;
+            }
+        }
+    }
+    for (int y = 0; y < im.segment_ids.height(); ++y) {
+        for (int x = 0; x < im.segment_ids.width(); ++x) {
+            EXPECT_EQ(im.segments_display.at(x, y), IdColor(im.segment_ids.at(x, y)));
+            segmented += im.segment_ids.at(x, y) != 0;
+        }
+    }
+    EXPECT_GT(missing, 0);  // the real sample has holes
+    EXPECT_GT(valid, missing);
+    EXPECT_GT(segmented, 0);
 }
 
 }  // namespace

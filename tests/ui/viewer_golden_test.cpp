@@ -11,6 +11,8 @@
 #include "tests/ui/viewer_scene.h"
 #include "ui/scene_view.h"
 #include "ui/viewer.h"
+#include "ui/viewer_frame.h"
+#include "engine/render/gl_context.h"
 
 namespace sgf::ui {
 namespace {
@@ -104,6 +106,43 @@ TEST_F(ViewerGoldenTest, TheSelectedSegmentIsHighlightedWhereItsSurfelsAre) {
     EXPECT_GT(segment_px, 200);
     EXPECT_GT(highlighted_there, 0.95 * segment_px);
     EXPECT_GE(CountHighlight(selected), highlighted_there * 9 / 10);
+}
+
+// While playing or dragging, a redraw over its budget lowers the 3D picture's resolution and
+// thins the cloud; at rest the full picture comes back, and the view export is always the full
+// picture (drawn again for it).
+TEST_F(ViewerGoldenTest, WhileMovingTheViewDropsToItsBudgetAndExportsInFull) {
+    constexpr int kW = 960, kH = 600;
+    std::string error;
+    auto context = render::CreateOsMesaContext({kW, kH}, &error);
+    ASSERT_TRUE(context) << error;
+    const ViewerLayout layout = ComputeLayout(kW, kH);
+    ColorImage moving_export, rest_export;
+    {
+        ViewerFrame frame(*context, nullptr);
+        ViewerState state;
+        state.has_engine = false;
+        state.view.mode = ColorMode::kSegment;
+        UiCommands ignored;
+        frame.Draw(*snap_, state, &ignored, kW, kH);  // frames the scene
+        state.playing = true;
+        state.moving_budget_ms = 1e-3;  // no redraw fits: every one climbs
+        for (int i = 0; i < 4; ++i) {
+            state.camera.Orbit(1e-4, 0.0);  // a new picture each frame
+            frame.Draw(*snap_, state, &ignored, kW, kH);
+        }
+        EXPECT_LE(state.view_scale, 0.5);
+        moving_export = frame.ReadView(*snap_, state);
+        state.playing = false;
+        frame.Draw(*snap_, state, &ignored, kW, kH);
+        EXPECT_EQ(state.view_scale, 1.0);
+        rest_export = frame.ReadView(*snap_, state);
+    }
+    GlTest::SetUp();
+    ASSERT_EQ(moving_export.width(), layout.view_w);
+    ASSERT_EQ(moving_export.height(), layout.view_h);
+    ASSERT_EQ(rest_export.width(), layout.view_w);
+    EXPECT_LT(MeanDiff(moving_export, rest_export), 0.5);
 }
 
 TEST_F(ViewerGoldenTest, TheWholeWindowMatchesItsGolden) {
