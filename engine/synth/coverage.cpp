@@ -13,13 +13,17 @@ namespace {
 struct Triangle {
     Eigen::Vector3f a, b, c, normal;
     float area = 0.0f;
+    int part = 0;    // index into the object's parts
+    int solid = -1;  // index into that part's solids, -1: on none
 };
 
 std::vector<Triangle> Triangles(const SceneObject& object) {
     std::vector<Triangle> out;
-    for (const ObjectPart& part : object.parts) {
+    for (std::size_t pi = 0; pi < object.parts.size(); ++pi) {
+        const ObjectPart& part = object.parts[pi];
         const render::Mesh& m = part.mesh;
         const bool has_normals = m.normals.size() == m.positions.size();
+        std::size_t si = 0;  // solids are in triangle order
         for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
             const std::uint32_t i = m.indices[t], j = m.indices[t + 1], k = m.indices[t + 2];
             Triangle tri{m.positions[i], m.positions[j], m.positions[k], {}, 0.0f};
@@ -31,33 +35,62 @@ std::vector<Triangle> Triangles(const SceneObject& object) {
             if (has_normals && tri.normal.dot(m.normals[i] + m.normals[j] + m.normals[k]) < 0.0f) {
                 tri.normal = -tri.normal;
             }
+            const auto number = static_cast<std::uint32_t>(t / 3);
+            while (si < part.solids.size() && part.solids[si].end_triangle <= number) ++si;
+            tri.part = static_cast<int>(pi);
+            tri.solid = si < part.solids.size() && part.solids[si].first_triangle <= number
+                            ? static_cast<int>(si)
+                            : -1;
             out.push_back(tri);
         }
     }
     return out;
 }
 
-bool InsideOtherObject(const Scene& scene, std::size_t self, const Eigen::Vector3f& q) {
+bool HasSolids(const SceneObject& object) {
+    for (const ObjectPart& part : object.parts) {
+        if (!part.solids.empty()) return true;
+    }
+    return false;
+}
+
+// Whether `q` lies where no camera can look: inside a closed primitive of any object (the
+// mattress on its bed frame, the doors on a fridge's body, a box on a table) other than the one
+// the sample is on, or, for objects without closed primitives, inside another object's box
+// unless that is a wall or floor thicker than a slab.
+bool InsideSolid(const Scene& scene, const Triangle& on, std::size_t self, const Eigen::Vector3f& q,
+                 bool primitives) {
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-        if (i == self) continue;
         const SceneObject& o = scene.objects[i];
-        if (o.bounds.isEmpty()) continue;
-        const bool structural = o.class_id == io::kWallClass || o.class_id == io::kFloorClass;
-        if (structural && o.bounds.sizes().minCoeff() > 0.5f) continue;  // not a thin slab
-        if (o.bounds.contains(q)) return true;
+        if (o.bounds.isEmpty() || !o.bounds.contains(q)) continue;
+        if (!primitives || !HasSolids(o)) {
+            if (i == self) continue;
+            const bool structural = o.class_id == io::kWallClass || o.class_id == io::kFloorClass;
+            if (structural && o.bounds.sizes().minCoeff() > 0.5f) continue;  // not a thin slab
+            return true;
+        }
+        for (std::size_t pi = 0; pi < o.parts.size(); ++pi) {
+            const std::vector<Solid>& solids = o.parts[pi].solids;
+            for (std::size_t si = 0; si < solids.size(); ++si) {
+                const bool own = i == self && static_cast<int>(pi) == on.part &&
+                                 static_cast<int>(si) == on.solid;
+                if (!own && solids[si].box.contains(q)) return true;
+            }
+        }
     }
     return false;
 }
 
 // Whether any camera of the trajectory could see the sample's side of the surface.
 bool CouldBeVisible(const Scene& scene, const CoverageParams& params, std::size_t self,
-                    const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
+                    const Triangle& on, const Eigen::Vector3f& p) {
+    const Eigen::Vector3f& n = on.normal;
     if (n.z() < -0.7f && p.z() < params.min_camera_height_m) return false;
     if (n.z() > 0.7f && p.z() > params.max_camera_height_m) return false;
     const Eigen::Vector3f q = p + params.contact_offset_m * n;
     if (q.z() < 0.0f || q.z() > scene.wall_height_m) return false;
     if (!PointInPolygon(scene.floor_polygon, q.head<2>())) return false;
-    return !InsideOtherObject(scene, self, q);
+    return !InsideSolid(scene, on, self, q, params.primitive_contacts);
 }
 
 }  // namespace
@@ -86,7 +119,7 @@ std::vector<SurfaceSample> SampleVisibleSurface(const Scene& scene, const Covera
                 v = 1.0f - v;
             }
             const Eigen::Vector3f p = t.a + u * (t.b - t.a) + v * (t.c - t.a);
-            if (!CouldBeVisible(scene, params, oi, p, t.normal)) continue;
+            if (!CouldBeVisible(scene, params, oi, t, p)) continue;
             samples.push_back({p, t.normal, static_cast<std::uint32_t>(oi)});
             if (per_object) ++(*per_object)[oi];
         }

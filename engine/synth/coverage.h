@@ -1,7 +1,8 @@
 #pragma once
 /// How much of each object's visible surface a trajectory observed. Points are sampled on each
 /// object's triangles (area-weighted); samples that no camera can see are left out: those whose
-/// normal points into another object's box, out of the room, or away from every camera height
+/// normal points into a closed primitive of another part or object, out of the room, or away
+/// from every camera height
 /// (undersides below the lowest camera, tops above the highest). A sample is observed when it
 /// projects into a frame, in range, where the rendered depth matches its depth and the id buffer
 /// shows its object.
@@ -25,6 +26,12 @@ struct CoverageParams {
     float depth_tolerance_rel = 0.01f;  ///< fraction of z
     float min_camera_height_m = 1.0f;   ///< camera height range of the trajectory, metres
     float max_camera_height_m = 1.8f;
+    /// true: a sample is hidden when its probe point lies in a closed primitive (Solid) of any
+    /// object but its own primitive, so faces covered by another part of the same object (a
+    /// bed frame's top under the mattress) count as unseeable. false: the coarse rule of
+    /// generator version 1, another object's whole box; the view picker keeps it, so
+    /// trajectories are those of version 1.
+    bool primitive_contacts = true;
 };
 
 /// A point on an object's surface that some camera of the trajectory could see.

@@ -21,7 +21,8 @@ using Eigen::Vector3f;
 
 void Draft::Add(const std::string& name, MeshBuilder& builder) {
     if (builder.empty()) return;
-    parts.push_back(ObjectPart{name, builder.Take()});
+    std::vector<Solid> solids = builder.Solids();
+    parts.push_back(ObjectPart{name, builder.Take(), std::move(solids)});
 }
 
 Eigen::AlignedBox3f Draft::Bounds() const {

@@ -42,6 +42,7 @@ std::uint32_t SceneAssembler::Add(Draft draft, const Placement& placement, bool 
     object.class_id = draft.class_id;
     for (ObjectPart& part : draft.parts) {
         Transform(placement, &part.mesh);
+        for (Solid& solid : part.solids) solid.box = Apply(placement, solid.box);
         part.mesh.ids.assign(part.mesh.positions.size(), id);
         for (const Vector3f& p : part.mesh.positions) object.bounds.extend(p);
     }

@@ -25,9 +25,18 @@ bool ParseRoomType(const std::string& name, RoomType* type);
 /// One rigid part of an object (a table top, a leg). Geometry in world coordinates, metres,
 /// z up; `mesh.ids` holds the owning object's id on every vertex; `mesh.colors` carries the
 /// part's albedo texture as vertex colours (unlit).
+/// A closed primitive of a part (a box or a capped frustum): the space it fills, which no camera
+/// can see into, and the part's triangles that bound it.
+struct Solid {
+    Eigen::AlignedBox3f box;           ///< its axis-aligned bounds, world metres once placed
+    std::uint32_t first_triangle = 0;  ///< its triangles in the part's mesh: [first, end)
+    std::uint32_t end_triangle = 0;
+};
+
 struct ObjectPart {
     std::string name;  ///< e.g. "top", "leg", "door", "handle"
     render::Mesh mesh;
+    std::vector<Solid> solids;  ///< its closed primitives (open faces and panels are none)
 };
 
 /// One object instance.
@@ -84,6 +93,6 @@ struct SceneParams {
 Scene GenerateScene(const SceneParams& params, std::uint64_t seed);
 
 /// Version of the generator, written to scene.json; bump it when output changes.
-inline constexpr const char* kGeneratorVersion = "1";
+inline constexpr const char* kGeneratorVersion = "2";
 
 }  // namespace sgf::synth

@@ -82,10 +82,14 @@ void MeshBuilder::Box(const Eigen::AlignedBox3f& box, const Material& m, unsigne
         {kFaceZNeg, lo, ux, uy, -Vector3f::UnitZ()},
         {kFaceZPos, lo + uz, ux, uy, Vector3f::UnitZ()},
     };
+    const std::uint32_t first = TriangleCount();
     for (const Face& f : faces) {
         if ((skip & f.flag) != 0) continue;
         Quad(f.origin, f.u, f.v, f.n, m, (coarse & f.flag) == 0);
     }
+    // Skipped faces are covered by something else (a carcass's open top under its counter and
+    // sink), so the box still fills its space.
+    if ((d.array() > 0.0f).all()) solids_.push_back({box, first, TriangleCount()});
 }
 
 void MeshBuilder::Disc(const Vector3f& centre, const Vector3f& e1, const Vector3f& e2,
@@ -136,6 +140,7 @@ void MeshBuilder::Frustum(const Vector3f& base, const Vector3f& top, const Vecto
     const int rows = Cells(slant);
     const Vector2f r_mid = 0.5f * (r_base + r_top);
     const auto first = static_cast<std::uint32_t>(mesh_.positions.size());
+    const std::uint32_t first_triangle = TriangleCount();
     for (int k = 0; k <= seg; ++k) {
         const float t = kTwoPi * static_cast<float>(k % seg) / static_cast<float>(seg);
         const float c = std::cos(t), s = std::sin(t);
@@ -159,6 +164,11 @@ void MeshBuilder::Frustum(const Vector3f& base, const Vector3f& top, const Vecto
     }
     if (cap_base) Disc(base, e1, e2, r_base, -a, m);
     if (cap_top) Disc(top, e1, e2, r_top, a, m);
+    if (cap_base && cap_top && !inward) {
+        Eigen::AlignedBox3f box;
+        for (std::size_t i = first; i < mesh_.positions.size(); ++i) box.extend(mesh_.positions[i]);
+        solids_.push_back({box, first_triangle, TriangleCount()});
+    }
 }
 
 void MeshBuilder::Cylinder(const Vector3f& base, const Vector3f& top, float r, const Material& m,
@@ -216,6 +226,7 @@ void MeshBuilder::ZigZag(float x0, float x1, float z0, float z1, float y_m, floa
 render::Mesh MeshBuilder::Take() {
     render::Mesh out = std::move(mesh_);
     mesh_ = render::Mesh{};
+    solids_.clear();
     return out;
 }
 

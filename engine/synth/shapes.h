@@ -5,12 +5,14 @@
 /// Triangles wind counter-clockwise seen from the side their normals point to.
 
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "engine/render/render_types.h"
 #include "engine/synth/material.h"
+#include "engine/synth/scene.h"
 
 namespace sgf::synth {
 
@@ -73,6 +75,9 @@ public:
     bool empty() const { return mesh_.indices.empty(); }
     /// The mesh built so far; the builder is empty afterwards.
     render::Mesh Take();
+    /// The closed primitives built so far (boxes, frusta with both caps, outward), with their
+    /// triangle ranges in the mesh; emptied by Take too, so take these first.
+    std::vector<Solid> Solids() const { return solids_; }
 
 private:
     int Cells(float length_m) const;
@@ -82,8 +87,13 @@ private:
     void Disc(const Eigen::Vector3f& centre, const Eigen::Vector3f& e1, const Eigen::Vector3f& e2,
               const Eigen::Vector2f& r, const Eigen::Vector3f& normal, const Material& m);
 
+    std::uint32_t TriangleCount() const {
+        return static_cast<std::uint32_t>(mesh_.indices.size() / 3);
+    }
+
     float cell_m_;
     render::Mesh mesh_;
+    std::vector<Solid> solids_;
 };
 
 /// A rotation about z by quarter turns (exact) followed by a translation, metres.

@@ -44,6 +44,7 @@ ViewPicker::ViewPicker(const Scene& scene, const TrajectoryParams& params, std::
     coarse.max_samples = 300;
     coarse.min_camera_height_m = params.min_height_m;
     coarse.max_camera_height_m = params.max_height_m;
+    coarse.primitive_contacts = false;  // version 1 trajectories (see CoverageParams)
     std::vector<int> counts;
     samples_ = SampleVisibleSurface(scene, coarse, seed, &counts);
     for (const SurfaceSample& s : samples_) weight_.push_back(1.0f / counts[s.object_index]);

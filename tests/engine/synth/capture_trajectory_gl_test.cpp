@@ -1,12 +1,14 @@
 // Trajectory and coverage on a hand-made room: the walk stays free and smooth, and the frames
 // it renders observe most of every object's visible surface.
 #include <cmath>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
 #include "engine/synth/coverage.h"
 #include "engine/synth/dataset_writer.h"
 #include "engine/synth/lighting.h"
+#include "engine/synth/shapes.h"
 #include "engine/synth/trajectory.h"
 #include "tests/engine/synth/capture_test_scene.h"
 #include "tests/support/gl_fixture.h"
@@ -76,6 +78,31 @@ TEST(CaptureTrajectoryTest, CoverageLeavesOutSurfacesAgainstWallsAndFloor) {
     const synth::ObjectCoverage& box = report[6];
     EXPECT_NEAR(box.samples / (0.42 * 300.0), 0.33 / 0.42, 0.12);
     for (const synth::ObjectCoverage& c : report) EXPECT_EQ(c.observed, 0);
+}
+
+// A bed of two boxes (frame 1 x 2 x 0.3 m, mattress 0.2 m on top) in an empty room: the frame's
+// top lies under the mattress and counts as unseeable like the bottoms; sides and the mattress
+// top remain: 1.8 + 1.2 + 2.0 = 5.0 of 11.0 m^2 (3000 samples: binomial spread ~0.9%).
+TEST(CaptureTrajectoryTest, CoverageLeavesOutFacesHiddenInsideTheSameObject) {
+    synth::Scene scene;
+    scene.floor_polygon = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+    scene.wall_height_m = 2.6f;
+    synth::SceneObject bed;
+    bed.id = 1;
+    bed.class_id = 3;  // bed
+    for (const auto& [name, lo, hi] :
+         {std::tuple{"frame", Eigen::Vector3f(1, 1, 0), Eigen::Vector3f(2, 3, 0.3f)},
+          std::tuple{"mattress", Eigen::Vector3f(1, 1, 0.3f), Eigen::Vector3f(2, 3, 0.5f)}}) {
+        synth::MeshBuilder b(0.1f);
+        b.Box(Eigen::AlignedBox3f(lo, hi), synth::Material{});
+        std::vector<synth::Solid> solids = b.Solids();
+        ASSERT_EQ(solids.size(), 1u);
+        bed.parts.push_back({name, b.Take(), std::move(solids)});
+        bed.bounds.extend(Eigen::AlignedBox3f(lo, hi));
+    }
+    scene.objects.push_back(bed);
+    const synth::ObjectCoverage c = synth::CoverageCounter(scene, {}, 1).Report().at(0);
+    EXPECT_NEAR(c.samples / 3000.0, 5.0 / 11.0, 0.03);
 }
 
 class CaptureCoverageTest : public GlTest {};
