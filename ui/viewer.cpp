@@ -125,12 +125,13 @@ private:
         } else if (c.name == "dump-stats") {
             std::ofstream out(a[0]);
             out << fmt::format(
-                "{{\"ui_fps\": {:.2f}, \"engine_fps\": {:.2f}, \"view_ms\": {:.1f}, \"view_scale\": {:.2f}, "
+                "{{\"ui_fps\": {:.2f}, \"engine_fps\": {:.2f}, \"view_ms\": {:.1f}, "
+                "\"view_scale\": {:.2f}, "
                 "\"cloud_ms\": {:.1f}, \"panels_ms\": {:.1f}, \"swap_ms\": {:.1f}, "
                 "\"frame_ms\": {:.1f}, \"frame\": {}, \"playing\": {}, "
                 "\"surfels\": {}, \"segments\": {}, \"edges\": {}}}\n",
-                state.ui_fps, state.engine_fps, state.view_ms, state.view_scale, state.cloud_ms, state.panels_ms,
-                state.swap_ms, state.frame_ms, snap.frame,
+                state.ui_fps, state.engine_fps, state.view_ms, state.view_scale, state.cloud_ms,
+                state.panels_ms, state.swap_ms, state.frame_ms, snap.frame,
                 state.playing ? "true" : "false", snap.surfels.size(), snap.segments.size(),
                 snap.edges.size());
             if (!out) throw OutputError(a[0], "cannot write the stats");
@@ -274,7 +275,8 @@ int RunViewer(const ViewerOptions& options) {
         }
         const Clock::time_point swap_start = Clock::now();
         window->SwapBuffers();
-        state.swap_ms = std::chrono::duration<double, std::milli>(Clock::now() - swap_start).count();
+        state.swap_ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - swap_start).count();
     }
     return 0;
 }

@@ -85,7 +85,7 @@ struct MovingLevel {
     int stride;
 };
 constexpr MovingLevel kMovingLevels[] = {
-    {1.0, 1},  {0.85, 1}, {0.75, 1}, {0.75, 2}, {0.65, 2},  {0.6, 3},   {0.55, 4},  {0.5, 5},
+    {1.0, 1},  {0.85, 1}, {0.75, 1}, {0.75, 2},  {0.65, 2},  {0.6, 3},  {0.55, 4}, {0.5, 5},
     {0.45, 6}, {0.4, 8},  {0.4, 10}, {0.35, 12}, {0.35, 16}, {0.3, 20}, {0.3, 24}, {0.25, 32}};
 constexpr int kNumMovingLevels = static_cast<int>(std::size(kMovingLevels));
 
@@ -105,7 +105,7 @@ struct ViewerFrame::Impl {
     ColorMode cloud_mode = ColorMode::kRgb;
     SegmentId cloud_selected;
     int cloud_stride = 1;
-    bool thin = false;           // the picture in the target is a thinned one
+    bool thin = false;  // the picture in the target is a thinned one
     // While moving, the 3D picture is drawn at a level of kMovingLevels: every stride-th surfel
     // (grown to cover the same area) at a fraction of the panel's resolution, scaled up when
     // shown. Thinning cuts the per-surfel work, the resolution the fill rate (which thinning
@@ -285,10 +285,11 @@ void ViewerFrame::Draw(const pipeline::SceneSnapshot& snap, ViewerState& state,
             r.cloud_selected = state.view.selected;
         }
         const render::RenderView drawn_view =
-            scale < 1.0 ? ViewFor(state, snap,
-                                  std::max(16, static_cast<int>(std::lround(layout.view_w * scale))),
-                                  std::max(16, static_cast<int>(std::lround(layout.view_h * scale))))
-                        : view;
+            scale < 1.0
+                ? ViewFor(state, snap,
+                          std::max(16, static_cast<int>(std::lround(layout.view_w * scale))),
+                          std::max(16, static_cast<int>(std::lround(layout.view_h * scale))))
+                : view;
         const auto draw_start = std::chrono::steady_clock::now();
         DrawSceneView(*r.renderer, drawn_view, snap, state.view, &r.cloud);
         glFinish();  // the time of the picture, not of queueing it
@@ -298,8 +299,8 @@ void ViewerFrame::Draw(const pipeline::SceneSnapshot& snap, ViewerState& state,
         if (moving) {
             if (draw_ms > budget_ms) {
                 // Overrun: one level per 1.3x over budget, at least one.
-                const int up = std::max(
-                    1, static_cast<int>(std::log(draw_ms / budget_ms) / std::log(1.3)));
+                const int up =
+                    std::max(1, static_cast<int>(std::log(draw_ms / budget_ms) / std::log(1.3)));
                 r.moving_level = std::min(kNumMovingLevels - 1, r.moving_level + up);
             } else if (draw_ms < 0.6 * budget_ms) {
                 r.moving_level = std::max(0, r.moving_level - 1);

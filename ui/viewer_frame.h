@@ -53,17 +53,17 @@ struct ViewerState {
     int history_frame = -1;  ///< predicted_frame last added to edge_history
     std::string status;      ///< last message (exports, errors)
     double engine_fps = 0.0;
-    double ui_fps = 0.0;      ///< window frames drawn over the last second
-    double view_ms = 0.0;     ///< time of the last 3D view redraw, milliseconds
+    double ui_fps = 0.0;             ///< window frames drawn over the last second
+    double view_ms = 0.0;            ///< time of the last 3D view redraw, milliseconds
     double moving_budget_ms = 12.0;  ///< what a 3D redraw may take while playing or dragging
-    double view_scale = 1.0;  ///< resolution of the last 3D redraw, fraction of the panel's
-    double cloud_ms = 0.0;    ///< time of the last coloured-cloud rebuild, milliseconds
-    double panels_ms = 0.0;   ///< building and rendering the panels in the last frame, ms
-    double frame_ms = 0.0;    ///< median time between window frames over the last second, ms
-    double swap_ms = 0.0;     ///< waiting for the last buffer swap, ms
-    bool has_engine = true;   ///< false: a still picture (headless), the timeline is inert
-    float graph_zoom = 1.0f;  ///< graph panel scale on top of fitting the layout
-    int slider_frame = 0;     ///< the seek slider's value while dragged
+    double view_scale = 1.0;         ///< resolution of the last 3D redraw, fraction of the panel's
+    double cloud_ms = 0.0;           ///< time of the last coloured-cloud rebuild, milliseconds
+    double panels_ms = 0.0;          ///< building and rendering the panels in the last frame, ms
+    double frame_ms = 0.0;           ///< median time between window frames over the last second, ms
+    double swap_ms = 0.0;            ///< waiting for the last buffer swap, ms
+    bool has_engine = true;          ///< false: a still picture (headless), the timeline is inert
+    float graph_zoom = 1.0f;         ///< graph panel scale on top of fitting the layout
+    int slider_frame = 0;            ///< the seek slider's value while dragged
 };
 
 /// Pixel rectangles of the window's parts (row 0 at the top).

@@ -6,13 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "engine/render/gl_context.h"
 #include "tests/support/gl_fixture.h"
 #include "tests/support/golden.h"
 #include "tests/ui/viewer_scene.h"
 #include "ui/scene_view.h"
 #include "ui/viewer.h"
 #include "ui/viewer_frame.h"
-#include "engine/render/gl_context.h"
 
 namespace sgf::ui {
 namespace {
