@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 namespace sgf::recon {
 
@@ -33,7 +34,39 @@ int SurfelFusion::Splat(const FrameGeometry& g, const SurfelMap& map) {
     const auto& pos = map.positions();
     const auto& nrm = map.normals();
     int splatted = 0;
+    // Chunks wholly behind the camera or projecting beside the index map hold no surfel that
+    // could land in it (a box in front of the camera projects into the hull of its corners).
+    // The surfels are then visited in index order (sequential memory), skipping those chunks.
+    const std::vector<SurfelMap::Chunk>& chunks = map.chunks();
+    chunk_visible_.assign(chunks.size(), 0);
+    for (std::size_t c = 0; c < chunks.size(); ++c) {
+        const SurfelMap::Chunk& chunk = chunks[c];
+        if (chunk.surfels == 0) continue;
+        float u0 = std::numeric_limits<float>::max(), v0 = u0, u1 = -u0, v1 = -u0;
+        int in_front = 0;
+        for (int k = 0; k < 8; ++k) {
+            const Eigen::Vector3f pc =
+                R * chunk.bounds.corner(static_cast<Eigen::AlignedBox3f::CornerType>(k)) + t;
+            if (pc.z() <= 0.0f) continue;
+            ++in_front;
+            const float u = fx * pc.x() / pc.z() + cx, v = fy * pc.y() / pc.z() + cy;
+            u0 = std::min(u0, u);
+            u1 = std::max(u1, u);
+            v0 = std::min(v0, v);
+            v1 = std::max(v1, v);
+        }
+        if (in_front == 0) continue;
+        // A pixel of margin against rounding between the corners' and the surfels' projections.
+        if (in_front == 8 &&
+            (u1 < -1.0f || v1 < -1.0f || u0 >= static_cast<float>(index_width_) + 1.0f ||
+             v0 >= static_cast<float>(index_height_) + 1.0f)) {
+            continue;
+        }
+        chunk_visible_[c] = 1;
+    }
+    const std::vector<std::uint32_t>& chunk_of = map.chunk_of();
     for (std::size_t i = 0; i < pos.size(); ++i) {
+        if (!chunk_visible_[chunk_of[i]]) continue;
         const Eigen::Vector3f pc = R * pos[i] + t;
         if (pc.z() <= 0.0f) continue;
         const float inv_z = 1.0f / pc.z();

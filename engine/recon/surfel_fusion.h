@@ -42,6 +42,7 @@ private:
     FusionParams params_;
     int index_width_ = 0, index_height_ = 0;
     std::vector<std::uint64_t> index_;  ///< (float bits of camera z << 32) | surfel, min wins
+    std::vector<std::uint8_t> chunk_visible_;  ///< per map chunk: may project into the index
 };
 
 }  // namespace sgf::recon

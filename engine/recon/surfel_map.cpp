@@ -71,7 +71,20 @@ std::uint32_t SurfelMap::Add(const Surfel& s) {
     label_confidences_.push_back(s.label_confidence);
     stable_count_ += s.stable ? 1 : 0;
     CountLabel(label, +1);
-    return static_cast<std::uint32_t>(positions_.size() - 1);
+    const auto index = static_cast<std::uint32_t>(positions_.size() - 1);
+    // The cube's integer coordinates, 21 bits each (+-524 km at 0.5 m), packed into one key.
+    const Eigen::Vector3i c = (s.position / kChunkSizeM).array().floor().cast<int>();
+    const std::uint64_t key = (static_cast<std::uint64_t>(c.x() & 0x1fffff) << 42) |
+                              (static_cast<std::uint64_t>(c.y() & 0x1fffff) << 21) |
+                              static_cast<std::uint64_t>(c.z() & 0x1fffff);
+    const auto [it, added] =
+        chunk_ids_.try_emplace(key, static_cast<std::uint32_t>(chunks_.size()));
+    if (added) chunks_.emplace_back();
+    Chunk& chunk = chunks_[it->second];
+    chunk.bounds.extend(s.position);
+    ++chunk.surfels;
+    chunk_of_.push_back(it->second);
+    return index;
 }
 
 SegmentId SurfelMap::NewSegment() {
@@ -117,6 +130,7 @@ void SurfelMap::Fuse(std::size_t i, const Eigen::Vector3f& position, const Eigen
     radii_m_[i] = std::min(radii_m_[i], radius_m);
     confidences_[i] = std::min(sum, confidence_max);
     last_seen_[i] = frame;
+    chunks_[chunk_of_[i]].bounds.extend(positions_[i]);
     if (!stable_[i] && confidences_[i] >= stable_confidence) {
         stable_[i] = 1;
         ++stable_count_;
@@ -127,6 +141,9 @@ void SurfelMap::RemoveAt(std::size_t i) {
     const std::size_t last = size() - 1;
     stable_count_ -= stable_[i];
     CountLabel(labels_[i], -1);
+    --chunks_[chunk_of_[i]].surfels;
+    chunk_of_[i] = chunk_of_[last];  // the last surfel moves to index i
+    chunk_of_.pop_back();
     if (i != last) {
         positions_[i] = positions_[last];
         normals_[i] = normals_[last];

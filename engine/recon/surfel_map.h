@@ -3,9 +3,11 @@
 /// surfel counts. Other modules read it; only the InSeg stages change it.
 
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "engine/core/ids.h"
 #include "engine/core/image.h"
@@ -65,6 +67,19 @@ public:
     /// Highest segment id handed out so far (ids are 1..MaxSegmentId, some dead).
     SegmentId MaxSegmentId() const { return SegmentId(next_label_ - 1); }
 
+    /// A spatial block of the map: the surfels added inside one kChunkSizeM cube, and bounds
+    /// that hold every position they have had since (fusion moves them a little; the bounds
+    /// only grow). Lets per-frame work skip what the camera cannot see.
+    struct Chunk {
+        Eigen::AlignedBox3f bounds;
+        std::uint32_t surfels = 0;  ///< how many surfels it holds now
+    };
+    static constexpr float kChunkSizeM = 0.5f;
+    /// All chunks (some may be empty).
+    const std::vector<Chunk>& chunks() const { return chunks_; }
+    /// Per surfel, the index of its chunk.
+    const std::vector<std::uint32_t>& chunk_of() const { return chunk_of_; }
+
     // --- Changes (used by the InSeg stages) ---------------------------------------------------
     /// Appends a surfel and returns its index.
     std::uint32_t Add(const Surfel& surfel);
@@ -97,6 +112,9 @@ private:
     std::vector<std::int32_t> first_seen_, last_seen_, labels_;
     std::vector<int> segment_sizes_{0};  ///< surfels per label (index 0: unknown)
     std::vector<std::int32_t> emptied_;
+    std::vector<Chunk> chunks_;
+    std::unordered_map<std::uint64_t, std::uint32_t> chunk_ids_;  ///< cube key -> chunks_ index
+    std::vector<std::uint32_t> chunk_of_;                         ///< per surfel: its chunk
     std::size_t stable_count_ = 0;
     std::size_t live_segments_ = 0;
     std::int32_t next_label_ = 1;
