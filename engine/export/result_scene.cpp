@@ -395,7 +395,7 @@ ResultScene ParseResult(const std::string& graph_json, const std::string& graph_
     json graph;
     try {
         graph = json::parse(graph_json);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // syntax, and numbers out of range (1e400)
         throw InputError(graph_name, std::nullopt, std::string("malformed JSON: ") + e.what());
     }
     if (!graph.is_object()) r.Fail("/", "expected a JSON object");

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/io/image_io.h"
 #include "tests/bad_input/bad_input_util.h"
 #include "tests/support/fixtures.h"
 #include "tests/support/result_fixture.h"
@@ -123,6 +124,22 @@ TEST(BadResultTest, TruncatedGraphJson) {
     EXPECT_TRUE(
         FailsWith("export " + (dir / "result").string() + " --out " + (dir / "out").string(),
                   kBadInput, {"graph.json", "malformed JSON"}, dir / "out"));
+}
+
+// Found by the graph_json fuzzer: a number too large for a double is a JSON error of its own
+// (nlohmann's out_of_range), not a syntax error, and ended the process.
+TEST(BadResultTest, GraphJsonNumberOutOfRange) {
+    const fs::path dir = CaseDir("result-graph-number-overflow");
+    WriteResultFixture((dir / "result").string());
+    const std::string path = (dir / "result" / "graph.json").string();
+    std::string text = sgf::io::ReadTextFile(path);
+    const std::size_t at = text.find("\"frames\":");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at, "\"huge\": 1e400, ");
+    std::ofstream(path, std::ios::trunc) << text;
+    EXPECT_TRUE(
+        FailsWith("export " + (dir / "result").string() + " --out " + (dir / "out").string(),
+                  kBadInput, {"graph.json", "malformed JSON", "out_of_range"}, dir / "out"));
 }
 
 TEST(BadResultTest, TruncatedSegmentsPly) {
