@@ -3,11 +3,14 @@
 # runs each for FUZZ_SECONDS (default 5) from its seed corpus tests/fuzz/corpus/NAME. New inputs
 # go to build-fuzz/corpus/NAME (the repository's corpus is only read); a crash, an uncaught
 # exception other than InputError, a sanitizer report or a slow input fails the target and leaves
-# the input in build-fuzz/artifacts/.
+# the input in build-fuzz/artifacts/. FUZZ_SEED (default 1) fixes libFuzzer's random seed so
+# that CI explores the same inputs from run to run (a failure is reproducible, not luck);
+# FUZZ_SEED=0 lets libFuzzer pick one, for exploring.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
 SECONDS_EACH=${FUZZ_SECONDS:-5}
+SEED=${FUZZ_SEED:-1}
 export CC=clang-14 CXX=clang++-14
 start=$(date +%s)
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Release -DSGF_WERROR=OFF -DSGF_FUZZ=ON \
@@ -24,7 +27,7 @@ for seeds in tests/fuzz/corpus/*/; do
     log=build-fuzz/$name.log
     status=0
     TMPDIR="$PWD/build-fuzz/tmp" "build-fuzz/tests/fuzz/${name}_fuzz" -max_total_time="$SECONDS_EACH" \
-        -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+        -seed="$SEED" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
         -artifact_prefix="build-fuzz/artifacts/${name}-" "$work" "$seeds" >"$log" 2>&1 || status=$?
     grep -E '^stat::(number_of_executed_units|new_units_added)' "$log" | tr '\n' ' ' || true
     echo
