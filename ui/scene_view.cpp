@@ -220,31 +220,35 @@ void DrawGraph(render::Renderer& renderer, const pipeline::SceneSnapshot& snap,
 
 }  // namespace
 
-void MakeDisplayImages(pipeline::SnapshotFrameImages& images) {
-    const DepthImage& d = images.depth_m;
-    if (images.depth_display.empty() && !d.empty()) {
-        ColorImage depth(d.width(), d.height());
-        for (int y = 0; y < d.height(); ++y) {
-            for (int x = 0; x < d.width(); ++x) {
-                const float z = d.at(x, y);
-                depth.at(x, y) = z <= 0.0f ? Rgb8{0, 0, 0} : RampColor(1.0f - z / 5.0f);
-            }
+ColorImage DepthPicture(const DepthImage& d) {
+    ColorImage depth(d.width(), d.height());
+    for (int y = 0; y < d.height(); ++y) {
+        for (int x = 0; x < d.width(); ++x) {
+            const float z = d.at(x, y);
+            depth.at(x, y) = z <= 0.0f ? Rgb8{0, 0, 0} : RampColor(1.0f - z / 5.0f);
         }
-        images.depth_display = std::move(depth);
     }
-    const Image<int>& s = images.segment_ids;
-    if (images.segments_display.empty() && !s.empty()) {
-        ColorImage seg(s.width(), s.height());
-        std::unordered_map<int, Rgb8> colors;  // a few hundred segments over many pixels
-        for (int y = 0; y < s.height(); ++y) {
-            for (int x = 0; x < s.width(); ++x) {
-                const int id = s.at(x, y);
-                auto it = colors.find(id);
-                if (it == colors.end()) it = colors.emplace(id, IdColor(id)).first;
-                seg.at(x, y) = it->second;
-            }
+    return depth;
+}
+
+ColorImage SegmentPicture(const Image<int>& s) {
+    ColorImage seg(s.width(), s.height());
+    std::unordered_map<int, Rgb8> colors;  // a few hundred segments over many pixels
+    for (int y = 0; y < s.height(); ++y) {
+        for (int x = 0; x < s.width(); ++x) {
+            const int id = s.at(x, y);
+            auto it = colors.find(id);
+            if (it == colors.end()) it = colors.emplace(id, IdColor(id)).first;
+            seg.at(x, y) = it->second;
         }
-        images.segments_display = std::move(seg);
+    }
+    return seg;
+}
+
+void MakeDisplayImages(pipeline::SnapshotFrameImages& images) {
+    if (images.depth_display.empty()) images.depth_display = DepthPicture(images.depth_m);
+    if (images.segments_display.empty()) {
+        images.segments_display = SegmentPicture(images.segment_ids);
     }
 }
 

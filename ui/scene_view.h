@@ -52,8 +52,10 @@ struct SceneViewOptions {
 Rgb8 IdColor(std::int64_t id);
 /// Colour of scalar `t` in [0,1] on a blue-green-yellow ramp.
 Rgb8 RampColor(float t);
-/// Fills `images.depth_display` and `images.segments_display` (the timeline's depth and
-/// frame-segment pictures) from the depth and segment images, if not made yet.
+/// The timeline's false-colour pictures: depth (black where missing) and frame segments.
+ColorImage DepthPicture(const DepthImage& depth_m);
+ColorImage SegmentPicture(const Image<int>& segment_ids);
+/// Fills `images.depth_display` and `images.segments_display` with those, if not made yet.
 void MakeDisplayImages(pipeline::SnapshotFrameImages& images);
 /// Colour of stable surfel `i` of `snap` in `mode`.
 Rgb8 SurfelColor(const pipeline::SceneSnapshot& snap, std::size_t i, ColorMode mode);

@@ -165,16 +165,14 @@ void ViewerFrame::Impl::UploadFrameImages(const pipeline::SceneSnapshot& snap) {
     if (snap.images.color.empty()) return;
     color_tex.Upload(snap.images.color);
     // The engine thread colours them; a snapshot made elsewhere (headless) is coloured here.
-    const pipeline::SnapshotFrameImages* images = &snap.images;
-    pipeline::SnapshotFrameImages made;
-    if (images->depth_display.empty() || images->segments_display.empty()) {
-        made.depth_m = snap.images.depth_m;
-        made.segment_ids = snap.images.segment_ids;
-        MakeDisplayImages(made);
-        images = &made;
-    }
-    if (!images->depth_display.empty()) depth_tex.Upload(images->depth_display);
-    if (!images->segments_display.empty()) segment_tex.Upload(images->segments_display);
+    const pipeline::SnapshotFrameImages& im = snap.images;
+    ColorImage depth_made, segments_made;
+    const ColorImage* depth = &im.depth_display;
+    const ColorImage* segments = &im.segments_display;
+    if (depth->empty()) depth = &(depth_made = DepthPicture(im.depth_m));
+    if (segments->empty()) segments = &(segments_made = SegmentPicture(im.segment_ids));
+    if (!depth->empty()) depth_tex.Upload(*depth);
+    if (!segments->empty()) segment_tex.Upload(*segments);
 }
 
 void ViewerFrame::Impl::HandleViewInput(ViewerState& state, const pipeline::SceneSnapshot& snap,

@@ -57,13 +57,14 @@ bool HasSolids(const SceneObject& object) {
 // Whether `q` lies where no camera can look: inside a closed primitive of any object (the
 // mattress on its bed frame, the doors on a fridge's body, a box on a table) other than the one
 // the sample is on, or, for objects without closed primitives, inside another object's box
-// unless that is a wall or floor thicker than a slab.
-bool InsideSolid(const Scene& scene, const Triangle& on, std::size_t self, const Eigen::Vector3f& q,
-                 bool primitives) {
+// unless that is a wall or floor thicker than a slab. `has_solids[i]`: whether object i has
+// closed primitives (all false: the version 1 rule, whole boxes only).
+bool InsideSolid(const Scene& scene, const std::vector<char>& has_solids, const Triangle& on,
+                 std::size_t self, const Eigen::Vector3f& q) {
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& o = scene.objects[i];
         if (o.bounds.isEmpty() || !o.bounds.contains(q)) continue;
-        if (!primitives || !HasSolids(o)) {
+        if (!has_solids[i]) {
             if (i == self) continue;
             const bool structural = o.class_id == io::kWallClass || o.class_id == io::kFloorClass;
             if (structural && o.bounds.sizes().minCoeff() > 0.5f) continue;  // not a thin slab
@@ -82,15 +83,16 @@ bool InsideSolid(const Scene& scene, const Triangle& on, std::size_t self, const
 }
 
 // Whether any camera of the trajectory could see the sample's side of the surface.
-bool CouldBeVisible(const Scene& scene, const CoverageParams& params, std::size_t self,
-                    const Triangle& on, const Eigen::Vector3f& p) {
+bool CouldBeVisible(const Scene& scene, const CoverageParams& params,
+                    const std::vector<char>& has_solids, std::size_t self, const Triangle& on,
+                    const Eigen::Vector3f& p) {
     const Eigen::Vector3f& n = on.normal;
     if (n.z() < -0.7f && p.z() < params.min_camera_height_m) return false;
     if (n.z() > 0.7f && p.z() > params.max_camera_height_m) return false;
     const Eigen::Vector3f q = p + params.contact_offset_m * n;
     if (q.z() < 0.0f || q.z() > scene.wall_height_m) return false;
     if (!PointInPolygon(scene.floor_polygon, q.head<2>())) return false;
-    return !InsideSolid(scene, on, self, q, params.primitive_contacts);
+    return !InsideSolid(scene, has_solids, on, self, q);
 }
 
 }  // namespace
@@ -100,6 +102,10 @@ std::vector<SurfaceSample> SampleVisibleSurface(const Scene& scene, const Covera
     Rng rng(seed);
     std::vector<SurfaceSample> samples;
     if (per_object) per_object->assign(scene.objects.size(), 0);
+    std::vector<char> has_solids(scene.objects.size(), 0);
+    for (std::size_t i = 0; i < scene.objects.size() && params.primitive_contacts; ++i) {
+        has_solids[i] = HasSolids(scene.objects[i]) ? 1 : 0;
+    }
     for (std::size_t oi = 0; oi < scene.objects.size(); ++oi) {
         const std::vector<Triangle> tris = Triangles(scene.objects[oi]);
         if (tris.empty()) continue;
@@ -119,7 +125,7 @@ std::vector<SurfaceSample> SampleVisibleSurface(const Scene& scene, const Covera
                 v = 1.0f - v;
             }
             const Eigen::Vector3f p = t.a + u * (t.b - t.a) + v * (t.c - t.a);
-            if (!CouldBeVisible(scene, params, oi, t, p)) continue;
+            if (!CouldBeVisible(scene, params, has_solids, oi, t, p)) continue;
             samples.push_back({p, t.normal, static_cast<std::uint32_t>(oi)});
             if (per_object) ++(*per_object)[oi];
         }
