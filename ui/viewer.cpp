@@ -3,7 +3,6 @@
 #include <GLFW/glfw3.h>
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -11,10 +10,12 @@
 #include <fstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "engine/core/error.h"
 #include "engine/io/image_io.h"
+#include "engine/pipeline/stage_timings.h"
 #include "ui/glfw_context.h"
 #include "ui/panels.h"
 #include "ui/script.h"
@@ -254,9 +255,7 @@ int RunViewer(const ViewerOptions& options) {
                     std::chrono::duration<double, std::milli>(frame_times[i] - frame_times[i - 1])
                         .count());
             }
-            std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2),
-                             gaps.end());
-            state.frame_ms = gaps[gaps.size() / 2];
+            state.frame_ms = pipeline::Quantile(std::move(gaps), 0.5);
         }
         const std::shared_ptr<const pipeline::SceneSnapshot> snap = engine.Latest();
         if (const std::string e = engine.Error(); !e.empty()) {
