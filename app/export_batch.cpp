@@ -126,7 +126,8 @@ ScanRow ProcessScan(const ScanEntry& scan, const BatchArgs& args,
         {(dir / "segments.ply").string(), pipeline::SegmentsPly(pipe.map())},
         {(dir / "graph.json").string(),
          io::TextBytes(pipeline::GraphJson(pipe.graph(), params, scan.scan_id, pipe.frames(), 1,
-                                           predictions ? &*predictions : nullptr))},
+                                           predictions ? &*predictions : nullptr,
+                                           &source->Gravity()))},
         {(dir / "timing.json").string(), io::TextBytes(run.timings.ToJson())},
     });
     const exporter::ExportSummary summary =

@@ -61,6 +61,17 @@ int RunInfo(const InfoArgs& args) {
             {"depth_intrinsics", IntrinsicsJson(info.depth_intrinsics)},
             {"color_intrinsics", IntrinsicsJson(info.color_intrinsics)},
             {"depth_scale", info.depth_scale},
+            {"gravity",
+             {{"mode", io::GravityModeName(source->Gravity().mode)},
+              {"turned", source->Gravity().turned},
+              {"world_from_input", PoseJson(source->Gravity().world_from_input)},
+              {"up_in_input",
+               {source->Gravity().estimate.up_in_input.x(),
+                source->Gravity().estimate.up_in_input.y(),
+                source->Gravity().estimate.up_in_input.z()}},
+              {"tilt_deg", source->Gravity().estimate.tilt_deg},
+              {"estimated_from_frames", source->Gravity().estimate.frames},
+              {"how", source->Gravity().how}}},
             {"first_frame",
              {{"index", first.index.value()},
               {"T_camera_to_world", PoseJson(first.T_camera_to_world)}}},
@@ -80,6 +91,7 @@ int RunInfo(const InfoArgs& args) {
               << fmt::format("depth intrinsics:  {}\n", IntrinsicsText(info.depth_intrinsics))
               << fmt::format("colour intrinsics: {}\n", IntrinsicsText(info.color_intrinsics))
               << fmt::format("depth scale:       {:g} units per metre\n", info.depth_scale)
+              << fmt::format("gravity:           {}\n", source->Gravity().how)
               << fmt::format("first pose (frame {}), T_camera_to_world:\n", first.index.value())
               << PoseText(first.T_camera_to_world)
               << fmt::format("last pose (frame {}), T_camera_to_world:\n", last.index.value())

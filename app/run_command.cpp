@@ -98,7 +98,8 @@ int RunRun(const RunArgs& args) {
         pipeline::WriteFilesAtomic(
             {{(dir / "graphs" / name).string(),
               Bytes(pipeline::GraphJson(r.pipeline().graph(), params, scan_id,
-                                        r.pipeline().frames(), 1, model ? &p : nullptr))}});
+                                        r.pipeline().frames(), 1, model ? &p : nullptr,
+                                        &source->Gravity()))}});
     };
     if (args.graph_every > 0) std::filesystem::create_directories(dir / "graphs");
 
@@ -122,7 +123,7 @@ int RunRun(const RunArgs& args) {
         {(dir / "segments.ply").string(), pipeline::SegmentsPly(pipe.map())},
         {(dir / "graph.json").string(),
          Bytes(pipeline::GraphJson(pipe.graph(), params, scan_id, pipe.frames(), 1,
-                                   predictions ? &*predictions : nullptr))},
+                                   predictions ? &*predictions : nullptr, &source->Gravity()))},
         {(dir / "timing.json").string(), Bytes(TimingJson(run, runner))},
     });
 

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 namespace sgf::app {
 
@@ -18,6 +19,15 @@ void AddSourceOptions(CLI::App& command, io::SourceOptions& o) {
                      "warn about and skip unreadable frames instead of failing");
     command.add_flag("!--no-rotate-3rscan", o.rotate_3rscan,
                      "keep 3RScan frames in their raw sideways orientation");
+    command
+        .add_option("--gravity", o.gravity,
+                    "auto: turn the world so that +z is up when its estimated up is more than "
+                    "10 deg off (generated scenes are kept); estimate: always turn; keep: use "
+                    "the poses as they are")
+        ->transform(CLI::CheckedTransformer(
+            std::map<std::string, io::GravityMode>{{"auto", io::GravityMode::kAuto},
+                                                   {"estimate", io::GravityMode::kEstimate},
+                                                   {"keep", io::GravityMode::kKeep}}));
     command.add_option("--tum-max-dt", o.tum_max_dt_s,
                        "TUM association tolerance between rgb, depth and pose, seconds");
 }

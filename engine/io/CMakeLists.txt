@@ -2,6 +2,7 @@ sgf_add_module(io
     SOURCES
         frame_source.cpp
         frame_files.cpp
+        gravity.cpp
         image_io.cpp
         label_set.cpp
         output_files.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <regex>
 
@@ -90,6 +91,7 @@ RgbdFrame FrameSource::Read(std::size_t i) {
     const Eigen::Matrix4d T = frame.T_camera_to_world.matrix();
     if (auto why = CheckRigid(T)) throw InputError(FrameFile(raw), number, *why);
     frame.T_camera_to_world = ToPose(T);
+    if (gravity_.turned) frame.T_camera_to_world = gravity_.world_from_input * frame.T_camera_to_world;
 
     const CameraIntrinsics& K = info_.depth_intrinsics;
     auto size_text = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
@@ -116,6 +118,46 @@ RgbdFrame FrameSource::Read(std::size_t i) {
         }
     }
     return frame;
+}
+
+void FrameSource::AlignGravity() {
+    gravity_ = GravityAlignment{};
+    gravity_.mode = options_.gravity;
+    if (options_.gravity == GravityMode::kKeep) {
+        gravity_.how = "kept the input world (--gravity keep)";
+        return;
+    }
+    if (options_.gravity == GravityMode::kAuto && WorldIsZUp()) {
+        gravity_.how = std::string("kept the input world (") + FormatName(info_.format) +
+                       " worlds are z-up)";
+        return;
+    }
+    const std::size_t n = Size();
+    const std::size_t want = static_cast<std::size_t>(std::max(1, options_.gravity_frames));
+    std::vector<RgbdFrame> frames;
+    for (std::size_t k = 0; k < std::min(want, n); ++k) {
+        const std::size_t i = want == 1 || n == 1 ? 0 : k * (n - 1) / (std::min(want, n) - 1);
+        try {
+            frames.push_back(Read(i));
+        } catch (const InputError&) {
+            // Left out of the estimate; Read reports it when the frame is used.
+        }
+    }
+    const GravityParams params;
+    gravity_.estimate = EstimateUp(frames, params);
+    const GravityEstimate& e = gravity_.estimate;
+    char line[200];
+    std::snprintf(line, sizeof line, "up in the input world (%.3f, %.3f, %.3f), %.1f deg from +z, %s",
+                  e.up_in_input.x(), e.up_in_input.y(), e.up_in_input.z(), e.tilt_deg,
+                  e.from_surfaces ? "from upward surfaces" : "from the cameras only");
+    const bool turn = options_.gravity == GravityMode::kEstimate || e.tilt_deg > params.keep_deg;
+    if (turn) {
+        gravity_.turned = true;
+        gravity_.world_from_input = RotationUpToZ(e.up_in_input);
+        gravity_.how = std::string("turned the world: ") + line;
+    } else {
+        gravity_.how = std::string("kept the input world: ") + line;
+    }
 }
 
 std::optional<RgbdFrame> FrameSource::TryRead(std::size_t i) {
@@ -161,6 +203,30 @@ std::string Lower(std::string s) {
 
 }  // namespace
 
+namespace {
+
+std::unique_ptr<FrameSource> OpenReader(const std::string& path, SequenceFormat format,
+                                        const SourceOptions& options) {
+    switch (format) {
+        case SequenceFormat::kScanNetSens:
+            return OpenScanNetSens(path, options);
+        case SequenceFormat::kScanNetFolder:
+            return OpenScanNetFolder(path, options, SequenceFormat::kScanNetFolder);
+        case SequenceFormat::kSynthetic:
+            return OpenScanNetFolder(path, options, SequenceFormat::kSynthetic);
+        case SequenceFormat::kRScan:
+            return OpenRScan(path, options);
+        case SequenceFormat::kSevenScenes:
+            return OpenSevenScenes(path, options);
+        case SequenceFormat::kTum:
+            return OpenTum(path, options);
+    }
+    SGF_ASSERT_MSG(false, "unknown sequence format");
+    return nullptr;
+}
+
+}  // namespace
+
 SequenceFormat DetectFormat(const std::string& path) {
     const fs::path p(path);
     std::error_code ec;
@@ -196,22 +262,9 @@ std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path,
 
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path, SequenceFormat format,
                                              const SourceOptions& options) {
-    switch (format) {
-        case SequenceFormat::kScanNetSens:
-            return OpenScanNetSens(path, options);
-        case SequenceFormat::kScanNetFolder:
-            return OpenScanNetFolder(path, options, SequenceFormat::kScanNetFolder);
-        case SequenceFormat::kSynthetic:
-            return OpenScanNetFolder(path, options, SequenceFormat::kSynthetic);
-        case SequenceFormat::kRScan:
-            return OpenRScan(path, options);
-        case SequenceFormat::kSevenScenes:
-            return OpenSevenScenes(path, options);
-        case SequenceFormat::kTum:
-            return OpenTum(path, options);
-    }
-    SGF_ASSERT_MSG(false, "unknown sequence format");
-    return nullptr;
+    std::unique_ptr<FrameSource> source = OpenReader(path, format, options);
+    source->AlignGravity();
+    return source;
 }
 
 }  // namespace sgf::io

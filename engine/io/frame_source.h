@@ -9,6 +9,7 @@
 
 #include "engine/core/log.h"
 #include "engine/core/rgbd_frame.h"
+#include "engine/io/gravity.h"
 
 namespace sgf::io {
 
@@ -36,6 +37,8 @@ struct SourceOptions {
     bool rotate_3rscan = true;   ///< 3RScan: rotate raw (sideways) frames upright, 90 deg clockwise
     double tum_max_dt_s = 0.02;  ///< TUM: association tolerance between rgb, depth and pose, s
     bool skip_bad_frames = false;  ///< count and skip unreadable frames instead of failing
+    GravityMode gravity = GravityMode::kAuto;  ///< turn the world so that +z is up (gravity.h)
+    int gravity_frames = 5;  ///< frames, evenly spaced over the delivered ones, the estimate uses
 };
 
 /// What `sgfusion info` prints about a sequence.
@@ -69,6 +72,12 @@ public:
     std::optional<RgbdFrame> TryRead(std::size_t i);
     /// Frames TryRead skipped so far.
     int SkippedFrames() const { return skipped_frames_; }
+    /// What every delivered pose went through (world = world_from_input * input pose).
+    const GravityAlignment& Gravity() const { return gravity_; }
+    /// Applies `options.gravity`: estimates up from a few frames and turns every pose delivered
+    /// from now on. OpenFrameSource calls it; frames that cannot be read are left out of the
+    /// estimate (Read reports them when they are used).
+    void AlignGravity();
 
 protected:
     FrameSource(SequenceInfo info, SourceOptions options);
@@ -80,6 +89,8 @@ protected:
     /// The frame number of raw frame `raw_index` as the dataset names it (e.g. 150 for
     /// `frame-000150.*`); it becomes RgbdFrame::index and the frame in error messages.
     virtual long long FrameNumber(long long raw_index) const { return raw_index; }
+    /// True when the format's world is z-up by construction (kAuto then keeps it unestimated).
+    virtual bool WorldIsZUp() const { return false; }
 
     SequenceInfo info_;
     SourceOptions options_;
@@ -87,6 +98,7 @@ protected:
 private:
     long long last_raw_ = -1;  ///< last raw index used, after clamping to the sequence
     int skipped_frames_ = 0;
+    GravityAlignment gravity_;
     WarningCounter warnings_{3};
 };
 

@@ -91,6 +91,8 @@ protected:
     long long FrameNumber(long long raw_index) const override {
         return depth_files_[static_cast<std::size_t>(raw_index)].number;
     }
+    // The generator builds its rooms on the z = 0 floor with +z up.
+    bool WorldIsZUp() const override { return info_.format == SequenceFormat::kSynthetic; }
 
 private:
     ScanNetFolderReader(Parsed p, const SourceOptions& options)

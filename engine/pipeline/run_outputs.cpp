@@ -128,7 +128,7 @@ std::size_t Argmax(const std::array<float, N>& row) {
 
 std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& params,
                       const std::string& scan_id, int frames_processed, int indent,
-                      const GraphPredictions* predictions) {
+                      const GraphPredictions* predictions, const io::GravityAlignment* world) {
     nlohmann::json segments = nlohmann::json::array();
     for (const auto& [id, p] : graph.nodes()) {
         nlohmann::json seg = SegmentJson(p, graph);
@@ -196,6 +196,18 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
          "log(L_from/L_to)"},
         {"segments", segments},
         {"edges", edges}};
+    if (world != nullptr) {
+        nlohmann::json rows = nlohmann::json::array();
+        for (int r = 0; r < 4; ++r) {
+            nlohmann::json row = nlohmann::json::array();
+            for (int c = 0; c < 4; ++c) row.push_back(world->world_from_input.matrix()(r, c));
+            rows.push_back(row);
+        }
+        j["world"] = {{"gravity", io::GravityModeName(world->mode)},
+                      {"turned", world->turned},
+                      {"world_from_input", rows},
+                      {"how", world->how}};
+    }
     if (predictions != nullptr) {
         j["model"] = predictions->model_id;
         nlohmann::json classes = nlohmann::json::array(), preds = nlohmann::json::array();

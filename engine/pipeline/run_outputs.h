@@ -12,6 +12,7 @@
 #include "engine/gnn/model.h"
 #include "engine/graph/graph_sample.h"
 #include "engine/graph/scene_graph.h"
+#include "engine/io/gravity.h"
 #include "engine/io/label_set.h"
 #include "engine/pipeline/pipeline_params.h"
 #include "engine/recon/surfel_map.h"
@@ -60,10 +61,12 @@ GraphPredictions PredictGraph(const recon::SurfelMap& map, const graph::SceneGra
 /// graph.json text: scan id, frames processed, parameters, segments with their properties and
 /// neighbour edges with the 11-d descriptor of from -> to. Without predictions one entry per
 /// neighbour pair (from < to); with them one entry per direction, class and predicate
-/// distributions, fusion weights, instances and the label sets (docs/FORMATS.md).
+/// distributions, fusion weights, instances and the label sets (docs/FORMATS.md). With `world`,
+/// a `world` object says how the source turned the input poses (gravity alignment).
 std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& params,
                       const std::string& scan_id, int frames_processed, int indent = 1,
-                      const GraphPredictions* predictions = nullptr);
+                      const GraphPredictions* predictions = nullptr,
+                      const io::GravityAlignment* world = nullptr);
 
 /// The scan id of a sequence path: its last component without a trailing slash or extension.
 std::string ScanIdFromPath(const std::string& path);

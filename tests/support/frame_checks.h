@@ -9,9 +9,17 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/rgbd_frame.h"
+#include "engine/io/frame_source.h"
 #include "tests/support/fixtures.h"
 
 namespace sgf::test {
+
+/// `options` with the poses delivered as the files store them (no gravity alignment), for tests
+/// that compare poses with the fixture's.
+inline io::SourceOptions PosesAsStored(io::SourceOptions options = {}) {
+    options.gravity = io::GravityMode::kKeep;
+    return options;
+}
 
 /// Depth of every pixel equals `expected_mm(u, v) / 1000` (0 stays 0); counts mismatches.
 inline ::testing::AssertionResult DepthMatches(const DepthImage& depth,

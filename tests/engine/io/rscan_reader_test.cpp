@@ -26,7 +26,7 @@ protected:
         test::WriteRScan(dir_.path(), spec_);
     }
     SourceOptions Raw() const {
-        SourceOptions o;
+        SourceOptions o = test::PosesAsStored();
         o.rotate_3rscan = false;
         return o;
     }
@@ -91,7 +91,7 @@ TEST_F(RScanReaderTest, RotatedIntrinsicsAndImages) {
 }
 
 TEST_F(RScanReaderTest, RotationPreservesWorldPoints) {
-    auto rot_src = OpenFrameSource(dir_.path());
+    auto rot_src = OpenFrameSource(dir_.path(), test::PosesAsStored());
     auto raw_src = OpenFrameSource(dir_.path(), Raw());
     for (std::size_t i = 0; i < 3; ++i) {
         const RgbdFrame rot = rot_src->Read(i);

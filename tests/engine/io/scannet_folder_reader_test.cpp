@@ -44,7 +44,7 @@ TEST_F(ScanNetFolderReaderTest, DescribesSequence) {
 }
 
 TEST_F(ScanNetFolderReaderTest, ReadsRegisteredFrames) {
-    auto src = OpenFrameSource(dir_.path());
+    auto src = OpenFrameSource(dir_.path(), test::PosesAsStored());
     for (int f = 0; f < 5; ++f) {
         const RgbdFrame fr = src->Read(static_cast<std::size_t>(f));
         EXPECT_EQ(fr.index, FrameIndex(f));

@@ -61,7 +61,7 @@ TEST_F(ScanNetSensReaderTest, HeaderAndInfo) {
 }
 
 TEST_F(ScanNetSensReaderTest, ZlibDepthJpegColourPosesTimestamps) {
-    auto src = OpenFrameSource(path_);
+    auto src = OpenFrameSource(path_, test::PosesAsStored());
     for (int f = 0; f < 4; ++f) {
         const RgbdFrame fr = src->Read(static_cast<std::size_t>(f));
         EXPECT_EQ(fr.index, FrameIndex(f));

@@ -52,7 +52,7 @@ TEST_F(SevenScenesReaderTest, DetectsAndDescribes) {
 }
 
 TEST_F(SevenScenesReaderTest, ReadsKnownFrameContent) {
-    auto src = OpenFrameSource(dir_.path());
+    auto src = OpenFrameSource(dir_.path(), test::PosesAsStored());
     for (std::size_t i = 0; i < src->Size(); ++i) {
         const RgbdFrame f = src->Read(i);
         const int fi = static_cast<int>(i);
@@ -78,7 +78,7 @@ TEST_F(SevenScenesReaderTest, StrideRangeAndDepthLimits) {
     o.last = 3;
     o.depth_min_m = 1.2f;
     o.depth_max_m = 1.4f;
-    auto src = OpenFrameSource(dir_.path(), o);
+    auto src = OpenFrameSource(dir_.path(), test::PosesAsStored(o));
     ASSERT_EQ(src->Size(), 2u);
     EXPECT_EQ(src->RawIndex(0), 1);
     EXPECT_EQ(src->RawIndex(1), 3);
@@ -217,7 +217,7 @@ TEST(SevenScenesRealSampleTest, ReadsRedkitchen50) {
     const std::string dir = test::SharedDataDir() + "/7scenes-redkitchen-50";
     if (!fs::exists(dir)) GTEST_SKIP() << "sample data not present: " << dir;
     EXPECT_EQ(DetectFormat(dir), SequenceFormat::kSevenScenes);
-    auto src = OpenFrameSource(dir);
+    auto src = OpenFrameSource(dir, test::PosesAsStored());
     const SequenceInfo& info = src->Info();
     EXPECT_EQ(info.raw_frame_count, 50u);
     EXPECT_EQ(src->Size(), 50u);

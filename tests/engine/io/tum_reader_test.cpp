@@ -67,7 +67,7 @@ TEST_F(TumReaderTest, DescribesSequence) {
 }
 
 TEST_F(TumReaderTest, DepthColourTimestampsAndInterpolatedPoses) {
-    auto src = OpenFrameSource(dir_);
+    auto src = OpenFrameSource(dir_, test::PosesAsStored());
     for (int f = 0; f < 4; ++f) {
         const RgbdFrame fr = src->Read(static_cast<std::size_t>(f));
         EXPECT_EQ(fr.index, FrameIndex(f));
