@@ -137,6 +137,38 @@ TEST(RunCliTest, NoGnnWritesSegmentsAndGraph) {
     }
 }
 
+// The 7-Scenes world is the tracker's (y roughly down): `run` turns it upright and graph.json
+// says by which rotation, the one `info` reports; `--gravity keep` leaves the poses as stored.
+TEST(RunCliTest, GraphJsonSaysHowTheWorldWasTurned) {
+    const Result info = RunSgfusion("info " + kSample + " --json");
+    ASSERT_EQ(info.status, 0) << info.out;
+    const nlohmann::json gravity = nlohmann::json::parse(info.out)["gravity"];
+    EXPECT_TRUE(gravity["turned"].get<bool>());
+    EXPECT_GT(gravity["tilt_deg"].get<double>(), 90.0);
+
+    const fs::path dir = TempDir("gravity");
+    for (const std::string mode : {"auto", "keep"}) {
+        const fs::path out = dir / mode;
+        const Result r = RunSgfusion("run " + kSample + " --out " + out.string() +
+                                     " --no-gnn --sync --gravity " + mode);
+        ASSERT_EQ(r.status, 0) << r.out;
+        const nlohmann::json world = nlohmann::json::parse(ReadFile(out / "graph.json"))["world"];
+        EXPECT_EQ(world["gravity"], mode);
+        EXPECT_EQ(world["turned"].get<bool>(), mode == "auto");
+        const auto& m = world["world_from_input"];
+        for (int r = 0; r < 4; ++r) {
+            for (int c = 0; c < 4; ++c) {
+                const double expected = mode == "auto" ? gravity["world_from_input"][r][c].get<double>()
+                                                       : (r == c ? 1.0 : 0.0);
+                EXPECT_NEAR(m[r][c].get<double>(), expected, 1e-9) << mode << " " << r << c;
+            }
+        }
+    }
+    EXPECT_NE(RunSgfusion("run " + kSample + " --out " + (dir / "x").string() + " --gravity up")
+                  .status,
+              0);
+}
+
 TEST(RunCliTest, Help) {
     for (const char* cmd : {"run", "bench"}) {
         const Result help = RunSgfusion(std::string(cmd) + " --help");
