@@ -10,13 +10,33 @@ MODELS=$DATA/models
 mkdir -p "$MODELS"
 
 "$SGF" synth --out "$DATA/train" --scenes 60 --seed 100 --frames 300
+"$SGF" synth --out "$DATA/train2" --scenes 90 --seed 200 --frames 300
+"$SGF" synth --out "$DATA/train3" --scenes 100 --seed 300 --frames 300
 "$SGF" synth --out "$DATA/test" --scenes 30 --seed 3000 --frames 300
 
-# The shipped model (compact, fat attention).
+# The three training sets as one folder of 250 scenes (links; scene_0000-0059 from seed 100,
+# scene_0100-0189 from seed 200, scene_0200-0299 from seed 300), and the 150-scene folder of
+# the first two. Validation is the same seed-based share of each.
+link_scenes() {  # link_scenes SRC DST OFFSET COUNT
+    mkdir -p "$2"
+    for ((i = 0; i < $4; i++)); do
+        ln -sfn "$(realpath "$1")/$(printf scene_%04d "$i")" "$2/$(printf scene_%04d $((i + $3)))"
+    done
+}
+link_scenes "$DATA/train" "$DATA/train150" 0 60
+link_scenes "$DATA/train2" "$DATA/train150" 100 90
+link_scenes "$DATA/train" "$DATA/train250" 0 60
+link_scenes "$DATA/train2" "$DATA/train250" 100 90
+link_scenes "$DATA/train3" "$DATA/train250" 200 100
+
+# The shipped model (compact, fat attention), in four stages (docs/NETWORK.md).
 if [ ! -f assets/models/sgfusion.pt ]; then
-    "$SGF" train --data "$DATA/train" --out assets/models/sgfusion --epochs 25 --seed 1
-    "$SGF" train --data "$DATA/train" --init assets/models/sgfusion --out assets/models/sgfusion \
-        --epochs 20 --seed 2
+    M=$MODELS/shipped
+    "$SGF" train --data "$DATA/train" --out "$M-1" --epochs 25 --seed 1
+    "$SGF" train --data "$DATA/train" --init "$M-1" --out "$M-2" --epochs 20 --seed 2
+    "$SGF" train --data "$DATA/train150" --init "$M-2" --out "$M-3" --epochs 12 --seed 3
+    "$SGF" train --data "$DATA/train250" --init "$M-3" --out assets/models/sgfusion \
+        --epochs 14 --seed 4
 fi
 "$SGF" eval --data "$DATA/test" --model assets/models/sgfusion --json "$MODELS/eval-fat.json"
 "$SGF" eval --data "$DATA/test" --model assets/models/sgfusion --edge-keep 0.5 \

@@ -143,7 +143,8 @@ void FrameSource::AlignGravity() {
             // Left out of the estimate; Read reports it when the frame is used.
         }
     }
-    const GravityParams params;
+    GravityParams params;
+    params.image_up_in_camera = ImageUpInCamera();
     gravity_.estimate = EstimateUp(frames, params);
     const GravityEstimate& e = gravity_.estimate;
     char line[200];

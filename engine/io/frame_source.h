@@ -91,6 +91,8 @@ protected:
     virtual long long FrameNumber(long long raw_index) const { return raw_index; }
     /// True when the format's world is z-up by construction (kAuto then keeps it unestimated).
     virtual bool WorldIsZUp() const { return false; }
+    /// The delivered images' "up" in their camera frame (gravity estimate's prior).
+    virtual Eigen::Vector3d ImageUpInCamera() const { return {0.0, -1.0, 0.0}; }
 
     SequenceInfo info_;
     SourceOptions options_;

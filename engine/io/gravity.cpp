@@ -46,10 +46,11 @@ GravityEstimate EstimateUp(const std::vector<RgbdFrame>& frames, const GravityPa
     out.frames = static_cast<int>(frames.size());
     if (frames.empty()) return out;
 
-    // Prior: the cameras' image up (-y in the OpenCV camera frame), averaged over the frames.
+    // Prior: the cameras' image up, averaged over the frames.
+    const Eigen::Vector3d image_up = params.image_up_in_camera.normalized();
     Eigen::Vector3d prior = Eigen::Vector3d::Zero();
-    for (const RgbdFrame& f : frames) prior -= f.T_camera_to_world.linear().col(1);
-    if (prior.norm() < 1e-6) prior = -frames.front().T_camera_to_world.linear().col(1);
+    for (const RgbdFrame& f : frames) prior += f.T_camera_to_world.linear() * image_up;
+    if (prior.norm() < 1e-6) prior = frames.front().T_camera_to_world.linear() * image_up;
     prior.normalize();
 
     // Surface normals in the input world, each weighted by the area its pixel sample covers

@@ -31,6 +31,9 @@ struct GravityParams {
     int pixel_step = 4;            ///< back-project every n-th pixel in x and y
     double keep_deg = 10.0;        ///< kAuto: an estimate this close to +z keeps the input world
     double min_support = 0.02;     ///< share of the sampled surface that must face up
+    /// The image's "up" in the camera frame of the frames given: -y for upright images; raw
+    /// sideways 3RScan frames have it along -x.
+    Eigen::Vector3d image_up_in_camera{0.0, -1.0, 0.0};
 };
 
 /// The result of EstimateUp, and what a source did with it.
@@ -52,7 +55,7 @@ struct GravityAlignment {
 };
 
 /// Up from posed frames in their input world: starts from the mean of the cameras' image "up"
-/// (-y of each camera; hand-held cameras are held roughly level) and refines it by the
+/// (`image_up_in_camera`; hand-held cameras are held roughly level) and refines it by the
 /// area-weighted mean of the surface normals within 35, 20 and then 10 degrees of it (floors,
 /// table and counter tops face up). Without enough upward surface the camera prior is returned.
 GravityEstimate EstimateUp(const std::vector<RgbdFrame>& frames, const GravityParams& params = {});

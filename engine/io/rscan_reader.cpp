@@ -124,6 +124,12 @@ protected:
     std::string FrameFile(long long raw_index) const override {
         return FramePath(dir_, raw_index, "pose.txt");
     }
+    // Raw frames are sideways: the upright image's -y is the raw camera's -x
+    // (RotatePose90Clockwise).
+    Eigen::Vector3d ImageUpInCamera() const override {
+        return options_.rotate_3rscan ? Eigen::Vector3d(0.0, -1.0, 0.0)
+                                      : Eigen::Vector3d(-1.0, 0.0, 0.0);
+    }
 
 private:
     RScanReader(Parsed p, const SourceOptions& options)

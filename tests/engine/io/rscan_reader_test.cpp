@@ -90,6 +90,19 @@ TEST_F(RScanReaderTest, RotatedIntrinsicsAndImages) {
     EXPECT_FLOAT_EQ(rot.depth_m.at(47, 0), test::FixtureDepthMm(0, 0, 1) / 1000.0f);
 }
 
+// Raw sideways frames and upright ones see the same world, so they give the same gravity
+// estimate: the raw camera's image "up" is its -x.
+TEST_F(RScanReaderTest, RawAndUprightFramesGiveTheSameUp) {
+    SourceOptions raw = Raw(), upright;
+    raw.gravity = upright.gravity = GravityMode::kEstimate;
+    const GravityEstimate a = OpenFrameSource(dir_.path(), raw)->Gravity().estimate;
+    const GravityEstimate b = OpenFrameSource(dir_.path(), upright)->Gravity().estimate;
+    EXPECT_EQ(a.frames, 3);
+    EXPECT_EQ(a.from_surfaces, b.from_surfaces);
+    EXPECT_LT((a.up_in_input - b.up_in_input).norm(), 1e-6)
+        << a.up_in_input.transpose() << " vs " << b.up_in_input.transpose();
+}
+
 TEST_F(RScanReaderTest, RotationPreservesWorldPoints) {
     auto rot_src = OpenFrameSource(dir_.path(), test::PosesAsStored());
     auto raw_src = OpenFrameSource(dir_.path(), Raw());
