@@ -39,6 +39,7 @@ struct EvalArgs {
     std::string confusion;
     double edge_keep = 1.0;
     std::vector<std::string> modes = {"full", "incremental", "incremental_no_fusion"};
+    std::string fusion_weight = "count";
     io::SourceOptions source;
     eval::GtSurfaceParams gt;
     eval::SegmentQualityParams quality;
@@ -136,6 +137,7 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
         pipeline::OnlineParams online;
         online.sync = true;
         online.fusion.enabled = fusion;
+        online.fusion.weight_by_size = args.fusion_weight == "size";
         const pipeline::OnlineSceneResult r =
             pipeline::RunOnlineScene(scene, pipeline::PipelineParams{}, model, online);
         if (want(mode)) add(mode, eval::ScoreGraph(r.sample, r.prediction));
@@ -248,6 +250,10 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
         ->check(CLI::IsMember(
             {"full", "incremental", "incremental_no_fusion", "incremental_no_same_part"}));
     cmd->add_option("--cache", args->cache, "graph cache folder (default DATA/graph-cache)");
+    cmd->add_option("--fusion-weight", args->fusion_weight,
+                    "weight of one prediction in the fusion: count (1 each, the paper) or size "
+                    "(the segment's surfels over 512)")
+        ->check(CLI::IsMember({"count", "size"}));
     cmd->add_option("--confusion", args->confusion, "confusion-matrix PNG (default beside --json)");
     cmd->add_option("--json", args->json_path, "also write the metrics as JSON to this file");
     cmd->add_option("--gt-spacing", args->gt.sample_spacing_m, "GT surface sample spacing, metres");

@@ -36,6 +36,7 @@ struct RunArgs {
     bool sync = false;
     bool no_fusion = false;
     float weight_cap = 100.0f;
+    std::string fusion_weight = "count";
     bool history = false;
     int graph_every = 0;
     std::string frame_log;  // --frame-log CSV (app/frame_log.h)
@@ -83,6 +84,7 @@ int RunRun(const RunArgs& args) {
     online.sync = args.sync;
     online.fusion.enabled = !args.no_fusion;
     online.fusion.weight_cap = args.weight_cap;
+    online.fusion.weight_by_size = args.fusion_weight == "size";
     online.history = args.history;
     pipeline::PipelineRunner runner(params, model ? &*model : nullptr, online);
     const pipeline::Pipeline& pipe = runner.pipeline();
@@ -162,6 +164,10 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
     cmd->add_flag("--no-fusion", args->no_fusion,
                   "keep only each node's and edge's latest prediction (no running average)")
         ->excludes(no_gnn);
+    cmd->add_option("--fusion-weight", args->fusion_weight,
+                    "weight of one prediction in the fusion: count (1 each, the paper) or size "
+                    "(the segment's surfels over 512)")
+        ->check(CLI::IsMember({"count", "size"}));
     cmd->add_option("--fusion-cap", args->weight_cap, "fusion weight cap w_max")
         ->check(CLI::PositiveNumber)
         ->excludes(no_gnn);

@@ -9,17 +9,25 @@ namespace sgf::graph {
 
 PredictionFusion::PredictionFusion(FusionParams params) : params_(params) {
     SGF_ASSERT(params_.weight_cap > 0.0f);
+    SGF_ASSERT(params_.size_unit > 0.0f);
+}
+
+float PredictionFusion::ObservationWeight(int surfels) const {
+    if (!params_.weight_by_size) return 1.0f;
+    return std::max(1.0f, static_cast<float>(surfels) / params_.size_unit);
 }
 
 template <std::size_t K>
-void PredictionFusion::Fuse(const float* probs, int frame, Fused<K>* f) const {
+void PredictionFusion::Fuse(const float* probs, int frame, float w_new, Fused<K>* f) const {
     if (!params_.enabled || f->updates == 0) {
         std::copy(probs, probs + K, f->probs.begin());
-        f->weight = 1.0f;
+        f->weight = params_.enabled ? std::min(w_new, params_.weight_cap) : 1.0f;
     } else {
         const float w = f->weight;
-        for (std::size_t k = 0; k < K; ++k) f->probs[k] = (w * f->probs[k] + probs[k]) / (w + 1.0f);
-        f->weight = std::min(w + 1.0f, params_.weight_cap);
+        for (std::size_t k = 0; k < K; ++k) {
+            f->probs[k] = (w * f->probs[k] + w_new * probs[k]) / (w + w_new);
+        }
+        f->weight = std::min(w + w_new, params_.weight_cap);
     }
     ++f->updates;
     f->last_frame = std::max(f->last_frame, frame);
@@ -45,12 +53,13 @@ void PredictionFusion::Combine(const Fused<K>& from, Fused<K>* into) const {
     into->last_frame = std::max(into->last_frame, from.last_frame);
 }
 
-void PredictionFusion::AddNode(SegmentId id, const float* probs, int frame) {
-    Fuse(probs, frame, &nodes_[id]);
+void PredictionFusion::AddNode(SegmentId id, const float* probs, int frame, int surfels) {
+    Fuse(probs, frame, ObservationWeight(surfels), &nodes_[id]);
 }
 
-void PredictionFusion::AddEdge(const SegmentPair& edge, const float* probs, int frame) {
-    Fuse(probs, frame, &edges_[edge]);
+void PredictionFusion::AddEdge(const SegmentPair& edge, const float* probs, int frame,
+                               int surfels) {
+    Fuse(probs, frame, ObservationWeight(surfels), &edges_[edge]);
 }
 
 void PredictionFusion::Merge(SegmentId from, SegmentId into) {

@@ -20,6 +20,11 @@ namespace sgf::graph {
 struct FusionParams {
     bool enabled = true;        ///< false: every prediction replaces the previous one (weight 1)
     float weight_cap = 100.0f;  ///< w_max, > 0
+    /// Weight of one prediction: false = 1 (the paper); true = the surfels its segment had then
+    /// over `size_unit` (at least 1; an edge: the smaller of its two ends), so a prediction on a
+    /// segment seen twice as large counts twice as much as an early, partial-shape one.
+    bool weight_by_size = false;
+    float size_unit = 512.0f;  ///< surfels per unit of weight, > 0
 };
 
 /// One fused distribution.
@@ -39,10 +44,14 @@ class PredictionFusion {
 public:
     explicit PredictionFusion(FusionParams params = {});
 
-    /// Fuses one class distribution (kNumClasses values) of `id`.
-    void AddNode(SegmentId id, const float* probs, int frame);
-    /// Fuses one predicate distribution (kNumPredicates values) of the edge from -> to.
-    void AddEdge(const SegmentPair& edge, const float* probs, int frame);
+    /// Fuses one class distribution (kNumClasses values) of `id`, whose segment had `surfels`
+    /// surfels (used with `weight_by_size`).
+    void AddNode(SegmentId id, const float* probs, int frame, int surfels = 0);
+    /// Fuses one predicate distribution (kNumPredicates values) of the edge from -> to, the
+    /// smaller end having `surfels` surfels.
+    void AddEdge(const SegmentPair& edge, const float* probs, int frame, int surfels = 0);
+    /// The weight one prediction on a segment of `surfels` surfels gets.
+    float ObservationWeight(int surfels) const;
     /// Segment `from` was merged into `into`: the survivor's distribution becomes the
     /// weight-averaged one (weights add, capped); `from`'s edges move onto `into` and combine
     /// with those it already has; edges between the two disappear.
@@ -56,7 +65,7 @@ public:
 
 private:
     template <std::size_t K>
-    void Fuse(const float* probs, int frame, Fused<K>* f) const;
+    void Fuse(const float* probs, int frame, float w_new, Fused<K>* f) const;
     template <std::size_t K>
     void Combine(const Fused<K>& from, Fused<K>* into) const;
 

@@ -166,12 +166,18 @@ void PipelineRunner::MergeOutput(const gnn::UpdateOutput& out, GnnUpdateRecord r
     const auto valid = [&](SegmentId id) {
         return same_version || (stale_.count(id) == 0 && g.Node(id) != nullptr);
     };
+    // The segment's size now: what the prediction saw, give or take the frames it took.
+    const auto Surfels = [&](SegmentId id) {
+        const auto* node = g.Node(id);
+        return node != nullptr ? node->surfel_count : 0;
+    };
     for (std::size_t i = 0; i < out.nodes.size(); ++i) {
         if (!valid(out.nodes[i])) {
             ++record.discarded;
             continue;
         }
-        fusion_.AddNode(out.nodes[i], out.class_probs.data() + i * io::kNumClasses, out.frame);
+        fusion_.AddNode(out.nodes[i], out.class_probs.data() + i * io::kNumClasses, out.frame,
+                        Surfels(out.nodes[i]));
         if (online_.history) {
             const graph::FusedClasses& f = fusion_.nodes().at(out.nodes[i]);
             const int top = Argmax(f.probs);
@@ -185,7 +191,8 @@ void PipelineRunner::MergeOutput(const gnn::UpdateOutput& out, GnnUpdateRecord r
             continue;
         }
         fusion_.AddEdge(out.edges[k], out.predicate_probs.data() + k * io::kNumPredicates,
-                        out.frame);
+                        out.frame,
+                        std::min(Surfels(out.edges[k].first), Surfels(out.edges[k].second)));
     }
     // The fused state follows the current graph.
     const std::set<SegmentId> nodes = NetworkNodes(g);

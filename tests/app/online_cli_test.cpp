@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -107,6 +108,39 @@ TEST(OnlineCliTest, TheGnnThreadPredictsEverySegmentTheNetworkSees) {
     EXPECT_GT(t.at("gnn").at("updates").get<int>(), 0);
     EXPECT_GE(t.at("gnn").at("update_p95_ms").get<double>(),
               t.at("gnn").at("update_median_ms").get<double>());
+}
+
+// `--fusion-weight size`: a segment's fusion weight adds up its surfels over 512 per prediction
+// (capped at 100) instead of counting predictions, so large segments weigh more than with
+// `count`, and no weight is below the count's.
+TEST(OnlineCliTest, FusionWeightBySizeWeighsLargeSegmentsMore) {
+    const fs::path dir = TempDir("fusion-weight");
+    std::map<std::string, std::map<int, double>> weight;
+    std::map<int, int> surfels;
+    for (const std::string w : {"count", "size"}) {
+        const Result r = RunSgfusion("run " + kSample + " --out " + (dir / w).string() +
+                                     " --sync --fusion-weight " + w);
+        ASSERT_EQ(r.status, 0) << r.out;
+        const nlohmann::json graph = ReadJson(dir / w / "graph.json");
+        for (const auto& s : graph.at("segments")) {
+            if (!s.contains("fusion_weight")) continue;
+            weight[w][s.at("id").get<int>()] = s.at("fusion_weight").get<double>();
+            surfels[s.at("id").get<int>()] = s.at("surfels").get<int>();
+        }
+    }
+    ASSERT_GE(weight["count"].size(), 5u);
+    ASSERT_EQ(weight["count"].size(), weight["size"].size());
+    int heavier = 0;
+    for (const auto& [id, w] : weight["count"]) {
+        EXPECT_GE(weight["size"].at(id), w - 1e-6) << id;
+        EXPECT_LE(weight["size"].at(id), 100.0 + 1e-6) << id;
+        heavier += surfels[id] >= 2048 && weight["size"].at(id) > w + 1.0;
+    }
+    EXPECT_GE(heavier, 3);
+    EXPECT_NE(RunSgfusion("run " + kSample + " --out " + (dir / "x").string() +
+                          " --fusion-weight area")
+                  .status,
+              0);
 }
 
 TEST(OnlineCliTest, BenchWithTheNetworkComparesUpdatesWithFullRecomputes) {

@@ -33,6 +33,41 @@ TEST(PredictionFusionTest, RunningAverageWithACappedWeight) {
     EXPECT_EQ(f.nodes().at(s).last_frame, 4);
 }
 
+// With weight_by_size a prediction counts by the surfels its segment had: an early one on 512
+// surfels weighs 1, a later one on 1,536 weighs 3; the cap still bounds the sum. Sizes are
+// ignored without it.
+TEST(PredictionFusionTest, WeightBySizeCountsLargerViewsMore) {
+    FusionParams params;
+    params.weight_by_size = true;
+    params.weight_cap = 10.0f;
+    PredictionFusion f(params);
+    EXPECT_FLOAT_EQ(f.ObservationWeight(100), 1.0f);  // at least 1
+    EXPECT_FLOAT_EQ(f.ObservationWeight(1024), 2.0f);
+    const SegmentId s(7);
+    f.AddNode(s, OneHot(0).data(), 1, 512);
+    f.AddNode(s, OneHot(1).data(), 2, 1536);  // (1 * e0 + 3 * e1) / 4
+    EXPECT_FLOAT_EQ(f.nodes().at(s).probs[0], 0.25f);
+    EXPECT_FLOAT_EQ(f.nodes().at(s).probs[1], 0.75f);
+    EXPECT_FLOAT_EQ(f.nodes().at(s).weight, 4.0f);
+    f.AddNode(s, OneHot(2).data(), 3, 5120 * 2);  // weight 20: (4 p + 20 e2) / 24, capped at 10
+    EXPECT_FLOAT_EQ(f.nodes().at(s).probs[2], 20.0f / 24.0f);
+    EXPECT_FLOAT_EQ(f.nodes().at(s).weight, 10.0f);
+
+    // The first prediction of an edge takes its own weight (capped).
+    const SegmentPair e{SegmentId(1), SegmentId(2)};
+    std::array<float, io::kNumPredicates> a{}, b{};
+    a[0] = 1.0f;
+    f.AddEdge(e, a.data(), 1, 512 * 30);
+    EXPECT_FLOAT_EQ(f.edges().at(e).weight, 10.0f);
+    f.AddEdge(e, b.data(), 2, 512 * 10);  // (10 * 1 + 10 * 0) / 20
+    EXPECT_FLOAT_EQ(f.edges().at(e).probs[0], 0.5f);
+
+    PredictionFusion plain;  // the paper's: each prediction weighs 1 whatever its size
+    plain.AddNode(s, OneHot(0).data(), 1, 512);
+    plain.AddNode(s, OneHot(1).data(), 2, 1536);
+    EXPECT_FLOAT_EQ(plain.nodes().at(s).probs[1], 0.5f);
+}
+
 TEST(PredictionFusionTest, DisabledKeepsTheLatestPrediction) {
     FusionParams params;
     params.enabled = false;
