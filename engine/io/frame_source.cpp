@@ -91,7 +91,8 @@ RgbdFrame FrameSource::Read(std::size_t i) {
     const Eigen::Matrix4d T = frame.T_camera_to_world.matrix();
     if (auto why = CheckRigid(T)) throw InputError(FrameFile(raw), number, *why);
     frame.T_camera_to_world = ToPose(T);
-    if (gravity_.turned) frame.T_camera_to_world = gravity_.world_from_input * frame.T_camera_to_world;
+    if (gravity_.turned)
+        frame.T_camera_to_world = gravity_.world_from_input * frame.T_camera_to_world;
 
     const CameraIntrinsics& K = info_.depth_intrinsics;
     auto size_text = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
@@ -128,8 +129,8 @@ void FrameSource::AlignGravity() {
         return;
     }
     if (options_.gravity == GravityMode::kAuto && WorldIsZUp()) {
-        gravity_.how = std::string("kept the input world (") + FormatName(info_.format) +
-                       " worlds are z-up)";
+        gravity_.how =
+            std::string("kept the input world (") + FormatName(info_.format) + " worlds are z-up)";
         return;
     }
     const std::size_t n = Size();
@@ -143,12 +144,17 @@ void FrameSource::AlignGravity() {
             // Left out of the estimate; Read reports it when the frame is used.
         }
     }
+    if (frames.empty()) {
+        gravity_.how = "kept the input world: none of the sampled frames could be read";
+        return;
+    }
     GravityParams params;
     params.image_up_in_camera = ImageUpInCamera();
     gravity_.estimate = EstimateUp(frames, params);
     const GravityEstimate& e = gravity_.estimate;
     char line[200];
-    std::snprintf(line, sizeof line, "up in the input world (%.3f, %.3f, %.3f), %.1f deg from +z, %s",
+    std::snprintf(line, sizeof line,
+                  "up in the input world (%.3f, %.3f, %.3f), %.1f deg from +z, %s",
                   e.up_in_input.x(), e.up_in_input.y(), e.up_in_input.z(), e.tilt_deg,
                   e.from_surfaces ? "from upward surfaces" : "from the cameras only");
     const bool turn = options_.gravity == GravityMode::kEstimate || e.tilt_deg > params.keep_deg;
@@ -201,10 +207,6 @@ std::string Lower(std::string s) {
     for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return s;
 }
-
-}  // namespace
-
-namespace {
 
 std::unique_ptr<FrameSource> OpenReader(const std::string& path, SequenceFormat format,
                                         const SourceOptions& options) {

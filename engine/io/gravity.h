@@ -28,9 +28,9 @@ bool ParseGravityMode(const std::string& name, GravityMode* mode);
 
 /// Parameters of EstimateUp.
 struct GravityParams {
-    int pixel_step = 4;            ///< back-project every n-th pixel in x and y
-    double keep_deg = 10.0;        ///< kAuto: an estimate this close to +z keeps the input world
-    double min_support = 0.02;     ///< share of the sampled surface that must face up
+    int pixel_step = 4;         ///< back-project every n-th pixel in x and y
+    double keep_deg = 10.0;     ///< kAuto: an estimate this close to +z keeps the input world
+    double min_support = 0.02;  ///< share of the sampled surface that must face up
     /// The image's "up" in the camera frame of the frames given: -y for upright images; raw
     /// sideways 3RScan frames have it along -x.
     Eigen::Vector3d image_up_in_camera{0.0, -1.0, 0.0};
@@ -39,10 +39,10 @@ struct GravityParams {
 /// The result of EstimateUp, and what a source did with it.
 struct GravityEstimate {
     Eigen::Vector3d up_in_input{0.0, 0.0, 1.0};  ///< unit vector, the input world's frame
-    double tilt_deg = 0.0;      ///< angle between up_in_input and the input's +z
-    double support = 0.0;       ///< share of the sampled surface area used by the last refinement
-    int frames = 0;             ///< frames the estimate looked at
-    bool from_surfaces = false; ///< false: only the cameras' image "up" was usable
+    double tilt_deg = 0.0;                       ///< angle between up_in_input and the input's +z
+    double support = 0.0;        ///< share of the sampled surface area used by the last refinement
+    int frames = 0;              ///< frames the estimate looked at
+    bool from_surfaces = false;  ///< false: only the cameras' image "up" was usable
 };
 
 /// What a sequence's poses went through: world = world_from_input * input pose.
@@ -51,7 +51,7 @@ struct GravityAlignment {
     bool turned = false;                       ///< world_from_input is not the identity
     Pose world_from_input = Pose::Identity();  ///< a rotation only (origin kept)
     GravityEstimate estimate;                  ///< frames == 0 when nothing was estimated
-    std::string how;  ///< one line for logs and `sgfusion info`
+    std::string how;                           ///< one line for logs and `sgfusion info`
 };
 
 /// Up from posed frames in their input world: starts from the mean of the cameras' image "up"

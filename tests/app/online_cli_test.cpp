@@ -137,10 +137,10 @@ TEST(OnlineCliTest, FusionWeightBySizeWeighsLargeSegmentsMore) {
         heavier += surfels[id] >= 2048 && weight["size"].at(id) > w + 1.0;
     }
     EXPECT_GE(heavier, 3);
-    EXPECT_NE(RunSgfusion("run " + kSample + " --out " + (dir / "x").string() +
-                          " --fusion-weight area")
-                  .status,
-              0);
+    EXPECT_NE(
+        RunSgfusion("run " + kSample + " --out " + (dir / "x").string() + " --fusion-weight area")
+            .status,
+        0);
 }
 
 TEST(OnlineCliTest, BenchWithTheNetworkComparesUpdatesWithFullRecomputes) {

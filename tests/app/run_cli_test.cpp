@@ -158,15 +158,16 @@ TEST(RunCliTest, GraphJsonSaysHowTheWorldWasTurned) {
         const auto& m = world["world_from_input"];
         for (int r = 0; r < 4; ++r) {
             for (int c = 0; c < 4; ++c) {
-                const double expected = mode == "auto" ? gravity["world_from_input"][r][c].get<double>()
-                                                       : (r == c ? 1.0 : 0.0);
+                const double expected = mode == "auto"
+                                            ? gravity["world_from_input"][r][c].get<double>()
+                                            : (r == c ? 1.0 : 0.0);
                 EXPECT_NEAR(m[r][c].get<double>(), expected, 1e-9) << mode << " " << r << c;
             }
         }
     }
-    EXPECT_NE(RunSgfusion("run " + kSample + " --out " + (dir / "x").string() + " --gravity up")
-                  .status,
-              0);
+    EXPECT_NE(
+        RunSgfusion("run " + kSample + " --out " + (dir / "x").string() + " --gravity up").status,
+        0);
 }
 
 TEST(RunCliTest, Help) {

@@ -42,7 +42,8 @@ RgbdFrame RoomFrame(double pitch_deg, double roll_deg, double yaw_deg) {
     const Eigen::Vector3d c = f.T_camera_to_world.translation();
     // Wall plane in the yaw-turned room: n . p = 3 with n the turned +x.
     const Eigen::Vector3d wall_n =
-        Eigen::AngleAxisd(yaw_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX();
+        Eigen::AngleAxisd(yaw_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()) *
+        Eigen::Vector3d::UnitX();
     for (int v = 0; v < f.intrinsics.height; ++v) {
         for (int u = 0; u < f.intrinsics.width; ++u) {
             const Eigen::Vector3d ray_cam = f.intrinsics.Backproject(u, v, 1.0);  // z = 1
