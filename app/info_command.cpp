@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/command.h"
+#include "engine/io/text_parse.h"
 
 namespace sgf::app {
 namespace {
@@ -21,14 +22,7 @@ nlohmann::json IntrinsicsJson(const CameraIntrinsics& k) {
             {"fy", k.fy},       {"cx", k.cx},         {"cy", k.cy}};
 }
 
-nlohmann::json PoseJson(const Pose& pose) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) {
-        rows.push_back(
-            {pose.matrix()(r, 0), pose.matrix()(r, 1), pose.matrix()(r, 2), pose.matrix()(r, 3)});
-    }
-    return rows;
-}
+nlohmann::json PoseJson(const Pose& pose) { return io::RowsOf4(pose.matrix()); }
 
 std::string IntrinsicsText(const CameraIntrinsics& k) {
     return fmt::format("{}x{}  fx {:g}  fy {:g}  cx {:g}  cy {:g}", k.width, k.height, k.fx, k.fy,

@@ -133,11 +133,13 @@ void FrameSource::AlignGravity() {
             std::string("kept the input world (") + FormatName(info_.format) + " worlds are z-up)";
         return;
     }
+    // `m` frames evenly spaced over the delivered ones, the first and the last included.
     const std::size_t n = Size();
-    const std::size_t want = static_cast<std::size_t>(std::max(1, options_.gravity_frames));
+    const std::size_t m =
+        std::min(n, static_cast<std::size_t>(std::max(1, options_.gravity_frames)));
     std::vector<RgbdFrame> frames;
-    for (std::size_t k = 0; k < std::min(want, n); ++k) {
-        const std::size_t i = want == 1 || n == 1 ? 0 : k * (n - 1) / (std::min(want, n) - 1);
+    for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t i = m == 1 ? 0 : k * (n - 1) / (m - 1);
         try {
             frames.push_back(Read(i));
         } catch (const InputError&) {

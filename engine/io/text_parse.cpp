@@ -69,6 +69,16 @@ std::vector<double> ReadNumbers(const std::string& path, std::size_t count,
     return ParseNumbersExactly(ReadTextFile(path, frame), count, path, frame, non_finite);
 }
 
+std::array<std::array<double, 4>, 4> RowsOf4(const Eigen::Matrix4d& m) {
+    std::array<std::array<double, 4>, 4> rows{};
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            rows[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = m(r, c);
+        }
+    }
+    return rows;
+}
+
 Eigen::Matrix4d MatrixFromRowMajor4(const std::vector<double>& v) {
     SGF_ASSERT(v.size() >= 16);
     Eigen::Matrix4d m;

@@ -2,6 +2,7 @@
 /// Parsing of the small text files RGB-D datasets use: poses, intrinsics, key = value lists.
 /// Every failure is an InputError naming the file (and the frame, where one is given).
 
+#include <array>
 #include <cstddef>
 #include <map>
 #include <optional>
@@ -37,6 +38,9 @@ std::vector<double> ReadNumbers(const std::string& path, std::size_t count,
 
 /// A row-major 4x4 matrix from 16 numbers.
 Eigen::Matrix4d MatrixFromRowMajor4(const std::vector<double>& v);
+
+/// The rows of a 4x4 matrix, for writing it row-major (JSON nests them as [[...], ...]).
+std::array<std::array<double, 4>, 4> RowsOf4(const Eigen::Matrix4d& m);
 
 /// A 4x4 matrix file (16 numbers, row-major), e.g. a camera-to-world pose. Non-finite values are
 /// allowed: CheckRigid rejects them with a clearer reason.

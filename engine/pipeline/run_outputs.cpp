@@ -10,6 +10,7 @@
 #include "engine/core/error.h"
 #include "engine/graph/instances.h"
 #include "engine/io/output_files.h"
+#include "engine/io/text_parse.h"
 
 namespace sgf::pipeline {
 
@@ -197,15 +198,9 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
         {"segments", segments},
         {"edges", edges}};
     if (world != nullptr) {
-        nlohmann::json rows = nlohmann::json::array();
-        for (int r = 0; r < 4; ++r) {
-            nlohmann::json row = nlohmann::json::array();
-            for (int c = 0; c < 4; ++c) row.push_back(world->world_from_input.matrix()(r, c));
-            rows.push_back(row);
-        }
         j["world"] = {{"gravity", io::GravityModeName(world->mode)},
                       {"turned", world->turned},
-                      {"world_from_input", rows},
+                      {"world_from_input", io::RowsOf4(world->world_from_input.matrix())},
                       {"how", world->how}};
     }
     if (predictions != nullptr) {
