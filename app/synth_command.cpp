@@ -97,7 +97,7 @@ int RunGenerate(const SynthArgs& args) {
     FrameProgress progress;
     int written = 0, skipped = 0;
     long long frames = 0;
-    double frame_seconds = 0.0, coverage_sum = 0.0;
+    double frame_seconds = 0.0, reach_seconds = 0.0, coverage_sum = 0.0;
     for (int i = 0; i < args.scenes; ++i) {
         const std::string name = synth::SceneFolderName(i);
         const std::string folder = (fs::path(args.out) / name).string();
@@ -118,6 +118,7 @@ int RunGenerate(const SynthArgs& args) {
         ++written;
         frames += result.frames;
         frame_seconds += result.frame_seconds;
+        reach_seconds += result.reach_seconds;
         coverage_sum += synth::MeanCoverage(result.coverage);
     }
     progress.Clear();
@@ -128,9 +129,11 @@ int RunGenerate(const SynthArgs& args) {
         "{:.1f} s\n",
         written, args.out, skipped, frames, seconds);
     if (frames > 0) {
-        std::cout << fmt::format("{:.1f} frames/s ({}x{}, render to files), mean coverage {:.3f}\n",
-                                 frames / frame_seconds, args.width, args.height,
-                                 coverage_sum / written);
+        std::cout << fmt::format(
+            "{:.1f} frames/s ({}x{}, render to files), mean coverage {:.3f} "
+            "(reachable views {:.1f} s per scene)\n",
+            frames / frame_seconds, args.width, args.height, coverage_sum / written,
+            reach_seconds / written);
     }
     return 0;
 }

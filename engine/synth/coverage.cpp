@@ -133,19 +133,82 @@ std::vector<SurfaceSample> SampleVisibleSurface(const Scene& scene, const Covera
     return samples;
 }
 
+std::vector<Eigen::Vector3d> ReachableViewpoints(const Scene& scene, const CoverageParams& params) {
+    std::vector<Eigen::Vector3d> out;
+    if (scene.floor_polygon.size() < 3 || params.reach_grid_m <= 0.0f || params.reach_heights < 1) {
+        return out;
+    }
+    Eigen::AlignedBox2f plan;
+    for (const Eigen::Vector2f& p : scene.floor_polygon) plan.extend(p);
+    const float g = params.reach_grid_m;
+    const int nx = static_cast<int>(std::floor(plan.sizes().x() / g));
+    const int ny = static_cast<int>(std::floor(plan.sizes().y() / g));
+    // A centred grid: equal margins on both sides.
+    const Eigen::Vector2f origin =
+        plan.min() + 0.5f * (plan.sizes() - Eigen::Vector2f(nx * g, ny * g));
+    const float lo = params.min_camera_height_m, hi = params.max_camera_height_m;
+    for (int h = 0; h < params.reach_heights; ++h) {
+        const float z = params.reach_heights == 1
+                            ? 0.5f * (lo + hi)
+                            : lo + (hi - lo) * static_cast<float>(h) /
+                                       static_cast<float>(params.reach_heights - 1);
+        for (int iy = 0; iy <= ny; ++iy) {
+            for (int ix = 0; ix <= nx; ++ix) {
+                const Eigen::Vector2f p = origin + Eigen::Vector2f(ix * g, iy * g);
+                const Eigen::Vector3d eye(p.x(), p.y(), z);
+                if (IsFreePosition(scene, eye, params.reach_clearance_m)) out.push_back(eye);
+            }
+        }
+    }
+    return out;
+}
+
 CoverageCounter::CoverageCounter(const Scene& scene, const CoverageParams& params,
                                  std::uint64_t seed)
     : scene_(scene), params_(params) {
-    std::vector<int> counts;
-    unobserved_ = SampleVisibleSurface(scene, params, seed, &counts);
-    for (std::size_t oi = 0; oi < scene.objects.size(); ++oi) {
+    samples_ = SampleVisibleSurface(scene, params, seed);
+    observed_.assign(samples_.size(), 0);
+    reachable_.assign(samples_.size(), 1);
+    unseen_.resize(samples_.size());
+    for (std::size_t i = 0; i < unseen_.size(); ++i) unseen_[i] = i;
+    for (const SceneObject& o : scene.objects) {
         ObjectCoverage entry;
-        entry.id = scene.objects[oi].id;
-        entry.class_id = scene.objects[oi].class_id;
-        entry.samples = counts[oi];
+        entry.id = o.id;
+        entry.class_id = o.class_id;
         report_.push_back(entry);
     }
 }
+
+namespace {
+
+// Whether sample `s` shows in the view: in range, inside the image, at the rendered depth and
+// with its object's id.
+bool SeenInView(const SurfaceSample& s, std::uint32_t object_id, const Eigen::Matrix3f& R,
+                const Eigen::Vector3f& t, const CameraIntrinsics& k, const DepthImage& depth_m,
+                const IdImage& ids, float max_range_m, const CoverageParams& params) {
+    const Eigen::Vector3f pc = R * s.position + t;
+    if (pc.z() <= 0.05f || pc.z() > max_range_m) return false;
+    const int u = static_cast<int>(
+        std::lround(static_cast<float>(k.fx) * pc.x() / pc.z() + static_cast<float>(k.cx)));
+    const int v = static_cast<int>(
+        std::lround(static_cast<float>(k.fy) * pc.y() / pc.z() + static_cast<float>(k.cy)));
+    if (u < 0 || v < 0 || u >= k.width || v >= k.height) return false;
+    const float tol = params.depth_tolerance_m + params.depth_tolerance_rel * pc.z();
+    return std::abs(depth_m.at(u, v) - pc.z()) < tol && ids.at(u, v) == object_id;
+}
+
+// World-from-camera rotation (OpenCV axes: x right, y down, z forward) looking along `f`.
+Eigen::Matrix3d LookRotation(const Eigen::Vector3d& f) {
+    const Eigen::Vector3d right =
+        std::abs(f.z()) > 0.9 ? Eigen::Vector3d::UnitX() : f.cross(Eigen::Vector3d::UnitZ());
+    Eigen::Matrix3d R;
+    R.col(0) = right.normalized();
+    R.col(1) = f.cross(R.col(0)).normalized();
+    R.col(2) = f.normalized();
+    return R;
+}
+
+}  // namespace
 
 void CoverageCounter::AddFrame(const CameraIntrinsics& k, const Pose& T_camera_to_world,
                                const DepthImage& depth_m, const IdImage& ids, float max_range_m) {
@@ -154,32 +217,76 @@ void CoverageCounter::AddFrame(const CameraIntrinsics& k, const Pose& T_camera_t
     const Eigen::Matrix4f T = T_camera_to_world.inverse().matrix().cast<float>();
     const Eigen::Matrix3f R = T.topLeftCorner<3, 3>();
     const Eigen::Vector3f t = T.topRightCorner<3, 1>();
-    const float fx = static_cast<float>(k.fx), fy = static_cast<float>(k.fy);
-    const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
     std::size_t kept = 0;
-    for (std::size_t i = 0; i < unobserved_.size(); ++i) {
-        const SurfaceSample& s = unobserved_[i];
-        const Eigen::Vector3f pc = R * s.position + t;
-        bool seen = false;
-        if (pc.z() > 0.05f && pc.z() <= max_range_m) {
-            const int u = static_cast<int>(std::lround(fx * pc.x() / pc.z() + cx));
-            const int v = static_cast<int>(std::lround(fy * pc.y() / pc.z() + cy));
-            if (u >= 0 && v >= 0 && u < k.width && v < k.height) {
-                const float tol = params_.depth_tolerance_m + params_.depth_tolerance_rel * pc.z();
-                seen = std::abs(depth_m.at(u, v) - pc.z()) < tol &&
-                       ids.at(u, v) == scene_.objects[s.object_index].id;
-            }
-        }
-        if (seen) {
-            ++report_[s.object_index].observed;
+    for (const std::size_t i : unseen_) {
+        const SurfaceSample& s = samples_[i];
+        if (SeenInView(s, scene_.objects[s.object_index].id, R, t, k, depth_m, ids, max_range_m,
+                       params_)) {
+            observed_[i] = 1;
         } else {
-            unobserved_[kept++] = s;
+            unseen_[kept++] = i;
         }
     }
-    unobserved_.resize(kept);
+    unseen_.resize(kept);
 }
 
-std::vector<ObjectCoverage> CoverageCounter::Report() const { return report_; }
+int CoverageCounter::MarkReachable(render::Renderer& renderer, const render::Mesh& mesh,
+                                   float max_range_m) {
+    const std::vector<Eigen::Vector3d> eyes = ReachableViewpoints(scene_, params_);
+    if (eyes.empty()) return 0;  // no reachable positions known: every sample counts
+    const int px = std::max(params_.reach_view_px, 8);
+    // A 90 degree square view: f = half the size over tan(45 deg).
+    const double f = 0.5 * px;
+    const CameraIntrinsics k{px, px, f, f, 0.5 * (px - 1), 0.5 * (px - 1)};
+    std::fill(reachable_.begin(), reachable_.end(), 0);
+    std::vector<std::size_t> pending(samples_.size());
+    for (std::size_t i = 0; i < pending.size(); ++i) pending[i] = i;
+    const Eigen::Vector3d directions[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                          -Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(),
+                                          -Eigen::Vector3d::UnitZ()};
+    int views = 0;
+    for (const Eigen::Vector3d& eye : eyes) {
+        for (const Eigen::Vector3d& dir : directions) {
+            if (pending.empty()) return views;
+            render::RenderView view;
+            view.intrinsics = k;
+            view.T_camera_to_world = Pose::Identity();
+            view.T_camera_to_world.linear() = LookRotation(dir);
+            view.T_camera_to_world.translation() = eye;
+            view.near_m = 0.05f;
+            view.far_m = 50.0f;
+            renderer.BeginFrame(view);
+            renderer.Draw(mesh, {.shaded = false});
+            const DepthImage depth = renderer.ReadDepth();
+            const IdImage ids = renderer.ReadIds();
+            ++views;
+            const Eigen::Matrix3f R = view.T_camera_to_world.linear().transpose().cast<float>();
+            const Eigen::Vector3f t = (-(R.cast<double>() * eye)).cast<float>();
+            std::size_t kept = 0;
+            for (const std::size_t i : pending) {
+                const SurfaceSample& s = samples_[i];
+                if (SeenInView(s, scene_.objects[s.object_index].id, R, t, k, depth, ids,
+                               max_range_m, params_)) {
+                    reachable_[i] = 1;
+                } else {
+                    pending[kept++] = i;
+                }
+            }
+            pending.resize(kept);
+        }
+    }
+    return views;
+}
+
+std::vector<ObjectCoverage> CoverageCounter::Report() const {
+    std::vector<ObjectCoverage> out = report_;
+    for (std::size_t i = 0; i < samples_.size(); ++i) {
+        ObjectCoverage& c = out[samples_[i].object_index];
+        c.samples += reachable_[i] || observed_[i];
+        c.observed += observed_[i];
+    }
+    return out;
+}
 
 double MeanCoverage(const std::vector<ObjectCoverage>& coverage) {
     if (coverage.empty()) return 0.0;

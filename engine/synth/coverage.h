@@ -3,15 +3,17 @@
 /// object's triangles (area-weighted); samples that no camera can see are left out: those whose
 /// normal points into a closed primitive of another part or object, out of the room, or away
 /// from every camera height
-/// (undersides below the lowest camera, tops above the highest). A sample is observed when it
-/// projects into a frame, in range, where the rendered depth matches its depth and the id buffer
-/// shows its object.
+/// (undersides below the lowest camera, tops above the highest), and (MarkReachable) those that
+/// no position a hand-held camera could take sees, unless the trajectory saw them anyway. A
+/// sample is observed when it projects into a frame, in range, where the rendered depth matches
+/// its depth and the id buffer shows its object.
 
 #include <cstdint>
 #include <vector>
 
 #include "engine/core/camera.h"
 #include "engine/core/image.h"
+#include "engine/render/renderer.h"
 #include "engine/synth/scene.h"
 
 namespace sgf::synth {
@@ -32,6 +34,15 @@ struct CoverageParams {
     /// generator version 1, another object's whole box; the view picker keeps it, so
     /// trajectories are those of version 1.
     bool primitive_contacts = true;
+    /// Reachable views (generator version 3, CoverageCounter::MarkReachable): camera positions
+    /// on a grid over the floor plan, this far apart, metres ...
+    float reach_grid_m = 0.6f;
+    /// ... at least this far from every wall and outside every object's box grown by it, metres
+    float reach_clearance_m = 0.25f;
+    /// ... at this many heights from min_camera_height_m to max_camera_height_m, looking along
+    /// the four horizontal axes and straight down (90 degree square views of this many pixels).
+    int reach_heights = 2;
+    int reach_view_px = 160;
 };
 
 /// A point on an object's surface that some camera of the trajectory could see.
@@ -57,10 +68,20 @@ struct ObjectCoverage {
     double Fraction() const { return samples > 0 ? static_cast<double>(observed) / samples : 1.0; }
 };
 
+/// Camera positions a hand-held scan of `scene` could take (see CoverageParams::reach_grid_m),
+/// world metres, row by row.
+std::vector<Eigen::Vector3d> ReachableViewpoints(const Scene& scene, const CoverageParams& params);
+
 /// Accumulates observations frame by frame.
 class CoverageCounter {
 public:
     CoverageCounter(const Scene& scene, const CoverageParams& params, std::uint64_t seed);
+    /// Renders `mesh` (the scene with per-vertex object ids) from every ReachableViewpoints
+    /// position in five directions and keeps in the visible surface only the samples one of
+    /// those views sees within `max_range_m` (plus, in Report, any the trajectory observes):
+    /// a box's back 8 cm from a wall is left out like one flush against it. Returns the number of
+    /// views rendered. Call before or after the frames; without it every sample counts.
+    int MarkReachable(render::Renderer& renderer, const render::Mesh& mesh, float max_range_m);
     /// Marks the samples seen in one rendered frame: `depth_m` (metres, 0 = nothing) and `ids`
     /// of the view `T_camera_to_world` with `intrinsics`; farther than `max_range_m` is unseen.
     void AddFrame(const CameraIntrinsics& intrinsics, const Pose& T_camera_to_world,
@@ -71,7 +92,10 @@ public:
 private:
     const Scene& scene_;
     CoverageParams params_;
-    std::vector<SurfaceSample> unobserved_;  // shrinks as samples are seen
+    std::vector<SurfaceSample> samples_;
+    std::vector<char> observed_;       // per sample: seen in a frame of the trajectory
+    std::vector<char> reachable_;      // per sample: seen from a reachable view (all 1 without)
+    std::vector<std::size_t> unseen_;  // samples not yet observed; shrinks as samples are seen
     std::vector<ObjectCoverage> report_;
 };
 

@@ -56,11 +56,13 @@ fs::path FramePath(const fs::path& dir, int frame, const char* ext) {
     return dir / (std::to_string(frame) + ext);
 }
 
-// The frame loop: render, measure, write. Returns the coverage of the trajectory.
+// The frame loop: render, measure, write. Returns the coverage of the trajectory and in
+// `reach_seconds` the time of its reachable-view pass.
 std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams& params,
                                         const SceneIdentity& identity, const fs::path& root,
                                         const std::vector<Pose>& poses, render::Mesh mesh,
-                                        render::Renderer& renderer, const FrameProgress& progress) {
+                                        render::Renderer& renderer, const FrameProgress& progress,
+                                        double* reach_seconds) {
     const CameraIntrinsics k = KinectIntrinsics(params.width, params.height);
     KinectSensor sensor(params.sensor, k, Rng(identity.scene_seed).Fork(12).NextU64());
     CoverageParams coverage_params = params.coverage;
@@ -70,6 +72,10 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
     const float coverage_range =
         params.sensor.clean ? std::numeric_limits<float>::infinity() : params.sensor.max_range_m;
     mesh.normals.clear();  // lighting is baked; the renderer draws unshaded
+    const auto reach_start = std::chrono::steady_clock::now();
+    coverage.MarkReachable(renderer, mesh, coverage_range);
+    *reach_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - reach_start).count();
     const int frames = static_cast<int>(poses.size());
     for (int f = 0; f < frames; ++f) {
         render::RenderView view;
@@ -157,10 +163,11 @@ SceneWriteResult WriteSceneFolder(const Scene& scene, const CaptureParams& param
         result.poses = GenerateTrajectory(scene, params.trajectory,
                                           Rng(identity.scene_seed).Fork(11).NextU64());
         result.coverage = WriteFrames(scene, params, identity, tmp, result.poses, std::move(lit),
-                                      *renderer, progress);
+                                      *renderer, progress, &result.reach_seconds);
         result.frames = static_cast<int>(result.poses.size());
         result.frame_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
+            result.reach_seconds;
     }
     io::WriteFileAtomic((tmp / "scene.json").string(),
                         SceneJson(scene, params, identity, k, result.frames, result.coverage));

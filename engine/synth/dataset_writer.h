@@ -44,6 +44,7 @@ struct SceneWriteResult {
     std::vector<Pose> poses;               ///< camera-to-world of each frame, as in pose/N.txt
     std::vector<ObjectCoverage> coverage;  ///< empty without frames
     double frame_seconds = 0.0;            ///< wall time of the frame loop (render to files), s
+    double reach_seconds = 0.0;            ///< wall time of the coverage's reachable-view pass, s
 };
 
 /// Called after each written frame with (frames done, frames total).

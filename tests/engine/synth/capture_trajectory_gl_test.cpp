@@ -130,5 +130,41 @@ TEST_F(CaptureCoverageTest, TrajectoryObservesMostOfEveryObject) {
     EXPECT_GT(synth::MeanCoverage(report), 0.8);
 }
 
+// Two 0.4 m cubes on the floor of the test room: one 8 cm from the y = 0 wall, one in the open.
+// Without reachable views both keep their top and four sides (0.8 m^2: 240 samples at
+// 300 / m^2); with them the near-wall cube loses its back, which only a camera in the 8 cm gap
+// could see (0.64 m^2: 192), and the open one keeps all five.
+TEST_F(CaptureCoverageTest, ReachableViewsLeaveOutFacesNoCameraPositionSees) {
+    synth::Scene scene = MakeTestRoom();
+    scene.objects.resize(5);  // floor and walls only
+    AddBoxObject(&scene, {1.0f, 0.08f, 0.0f}, {1.4f, 0.48f, 0.4f}, 19);
+    AddBoxObject(&scene, {3.0f, 2.0f, 0.0f}, {3.4f, 2.4f, 0.4f}, 19);
+    render::Mesh mesh = synth::BakeLighting(scene);
+    mesh.normals.clear();
+    const synth::CoverageParams params;
+    const std::vector<Eigen::Vector3d> eyes = synth::ReachableViewpoints(scene, params);
+    ASSERT_FALSE(eyes.empty());
+    for (const Eigen::Vector3d& eye : eyes) {
+        EXPECT_TRUE(synth::IsFreePosition(scene, eye, params.reach_clearance_m));
+        EXPECT_GE(eye.z(), params.min_camera_height_m - 1e-6);
+        EXPECT_LE(eye.z(), params.max_camera_height_m + 1e-6);
+    }
+    const synth::CoverageCounter plain(scene, params, 1);
+    synth::CoverageCounter reach(scene, params, 1);
+    EXPECT_EQ(reach.MarkReachable(renderer(), mesh, 4.5f), static_cast<int>(eyes.size()) * 5);
+    const auto near_wall = 5u, open = 6u;
+    const std::vector<synth::ObjectCoverage> a = plain.Report(), b = reach.Report();
+    EXPECT_NEAR(a[near_wall].samples, 240, 25);
+    EXPECT_NEAR(a[open].samples, 240, 25);
+    EXPECT_NEAR(b[near_wall].samples, 192, 20);
+    EXPECT_GE(b[open].samples, a[open].samples - 3);
+    EXPECT_LT(b[near_wall].samples, a[near_wall].samples - 30);
+    // Nothing was observed, so reachable views only remove samples.
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_LE(b[i].samples, a[i].samples);
+        EXPECT_EQ(b[i].observed, 0);
+    }
+}
+
 }  // namespace
 }  // namespace sgf::testing
