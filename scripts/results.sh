@@ -12,14 +12,16 @@ mkdir -p "$MODELS"
 "$SGF" synth --out "$DATA/train" --scenes 60 --seed 100 --frames 300
 "$SGF" synth --out "$DATA/train2" --scenes 90 --seed 200 --frames 300
 "$SGF" synth --out "$DATA/train3" --scenes 100 --seed 300 --frames 300
+"$SGF" synth --out "$DATA/train4" --scenes 200 --seed 400 --frames 300
 "$SGF" synth --out "$DATA/test" --scenes 30 --seed 3000 --frames 300
 
-# The three training sets as one folder of 250 scenes (links; scene_0000-0059 from seed 100,
-# scene_0100-0189 from seed 200, scene_0200-0299 from seed 300), and the 150-scene folder of
-# the first two. Validation is the same seed-based share of each.
-link_scenes() {  # link_scenes SRC DST OFFSET COUNT
+# The training sets as folders of links: 150 scenes (the first two sets), 250 (scene_0000-0059
+# from seed 100, scene_0100-0189 from seed 200, scene_0200-0299 from seed 300) and 450 (those
+# and seed 400's scenes 50-199 as scene_0300-0449, 0-49 as scene_0450-0499). Validation is the
+# same seed-based share of each.
+link_scenes() {  # link_scenes SRC DST OFFSET COUNT [FIRST]
     mkdir -p "$2"
-    for ((i = 0; i < $4; i++)); do
+    for ((i = ${5:-0}; i < ${5:-0} + $4; i++)); do
         ln -sfn "$(realpath "$1")/$(printf scene_%04d "$i")" "$2/$(printf scene_%04d $((i + $3)))"
     done
 }
@@ -28,15 +30,21 @@ link_scenes "$DATA/train2" "$DATA/train150" 100 90
 link_scenes "$DATA/train" "$DATA/train250" 0 60
 link_scenes "$DATA/train2" "$DATA/train250" 100 90
 link_scenes "$DATA/train3" "$DATA/train250" 200 100
+link_scenes "$DATA/train" "$DATA/train450" 0 60
+link_scenes "$DATA/train2" "$DATA/train450" 100 90
+link_scenes "$DATA/train3" "$DATA/train450" 200 100
+link_scenes "$DATA/train4" "$DATA/train450" 250 150 50
+link_scenes "$DATA/train4" "$DATA/train450" 450 50
 
-# The shipped model (compact, fat attention), in four stages (docs/NETWORK.md).
+# The shipped model (compact, fat attention), in five stages (docs/NETWORK.md).
 if [ ! -f assets/models/sgfusion.pt ]; then
     M=$MODELS/shipped
     "$SGF" train --data "$DATA/train" --out "$M-1" --epochs 25 --seed 1
     "$SGF" train --data "$DATA/train" --init "$M-1" --out "$M-2" --epochs 20 --seed 2
     "$SGF" train --data "$DATA/train150" --init "$M-2" --out "$M-3" --epochs 12 --seed 3
-    "$SGF" train --data "$DATA/train250" --init "$M-3" --out assets/models/sgfusion \
-        --epochs 14 --seed 4
+    "$SGF" train --data "$DATA/train250" --init "$M-3" --out "$M-4" --epochs 14 --seed 4
+    "$SGF" train --data "$DATA/train450" --init "$M-4" --out assets/models/sgfusion \
+        --epochs 10 --seed 5
 fi
 "$SGF" eval --data "$DATA/test" --model assets/models/sgfusion --json "$MODELS/eval-fat.json"
 "$SGF" eval --data "$DATA/test" --model assets/models/sgfusion --edge-keep 0.5 \

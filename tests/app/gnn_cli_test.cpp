@@ -107,11 +107,12 @@ TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
 }
 
 // Bounds for the shipped model on this set, below the figures measured for it
-// (sgf-compact-fat-s4-7704): object R@1 1.000, predicate R@1 0.952, relationship R@1 0.952,
-// segment mIoU 1.000, PQ 68.3, and above those of the model shipped before it
-// (sgf-compact-fat-s2-2744: 0.750 / 0.841 / 0.651, mIoU 0.434, PQ 43.9).
+// (sgf-compact-fat-s5-12224): full mode object R@1 1.000, predicate R@1 1.000, relationship
+// R@1 1.000, surfel mIoU 0.685, PQ 68.3; and, for predicates, above those of the models shipped
+// before it (sgf-compact-fat-s4-7704: 1.000 / 0.952 / 0.952, PQ 68.3; sgf-compact-fat-s2-2744:
+// 0.750 / 0.841 / 0.651, PQ 43.9).
 constexpr double kMinObjectR1 = 0.85;
-constexpr double kMinPredicateR1 = 0.88;
+constexpr double kMinPredicateR1 = 0.96;
 constexpr double kMinMiou = 0.6;
 
 // The shipped model on scenes it never saw (dataset seed 5; the training set used seed 100).
@@ -139,8 +140,8 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     EXPECT_GE(full.at("object_r1").get<double>(), kMinObjectR1) << eval.out;
     EXPECT_GE(full.at("predicate_r1").get<double>(), kMinPredicateR1) << eval.out;
     EXPECT_GE(full.at("miou").get<double>(), kMinMiou) << eval.out;
-    // The online modes (measured: incremental 1.000 / 0.952 / mIoU 1.000, PQ 67.0; without
-    // fusion the same, PQ 67.0), scored on the same kind of final graph.
+    // The online modes (measured: incremental 1.000 / 0.984 / surfel mIoU 0.685, PQ 67.0;
+    // without fusion 1.000 / 1.000 / 0.685, PQ 67.0), scored on the same kind of final graph.
     for (const char* mode : {"incremental", "incremental_no_fusion"}) {
         const nlohmann::json& m = j.at("modes").at(mode);
         EXPECT_EQ(m.at("scenes"), 2) << mode;
