@@ -311,7 +311,7 @@ void RegisterBenchCommand(CLI::App& app, CommandRun& run) {
         ->excludes(no_gnn);
     cmd->add_option("--full-every", args->full_every,
                     "compare every N-th update with a full recompute (default 1)")
-        ->check(CLI::PositiveNumber)
+        ->check(PositiveCheck())
         ->excludes(no_gnn);
     cmd->add_option("--json", args->json, "also write the figures to this JSON file");
     cmd->add_flag("!--no-pin", args->pin, "do not pin the process to one CPU");

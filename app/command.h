@@ -12,6 +12,7 @@
 namespace CLI {
 class App;
 class Option;
+class Validator;
 }  // namespace CLI
 
 namespace sgf::app {
@@ -38,6 +39,11 @@ CLI::Option* AddPipelineOptions(CLI::App& command, PipelineOptions& options,
 
 /// The pipeline parameters the options ask for.
 pipeline::PipelineParams MakePipelineParams(const PipelineOptions& options);
+
+/// Checks for numeric options whose message states the rule ("--stride: must be greater than
+/// 0, not 0"); CLI11's PositiveNumber and NonNegativeNumber print a range up to DBL_MAX.
+CLI::Validator PositiveCheck();
+CLI::Validator NonNegativeCheck();
 
 /// Adds the options every sequence-reading command shares (stride, range, depth limits).
 void AddSourceOptions(CLI::App& command, io::SourceOptions& options);

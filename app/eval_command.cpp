@@ -258,7 +258,7 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
                     "(the segment's surfels over 512)")
         ->check(CLI::IsMember({"count", "size"}));
     cmd->add_option("--fusion-cap", args->weight_cap, "fusion weight cap w_max (incremental modes)")
-        ->check(CLI::PositiveNumber);
+        ->check(PositiveCheck());
     cmd->add_option("--confusion", args->confusion, "confusion-matrix PNG (default beside --json)");
     cmd->add_option("--json", args->json_path, "also write the metrics as JSON to this file");
     cmd->add_option("--gt-spacing", args->gt.sample_spacing_m, "GT surface sample spacing, metres");

@@ -75,13 +75,13 @@ void RegisterExportCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--graph-max-edges", args->batch.exports.graph.max_drawn_edges,
                     "draw at most this many edges with predicates in graph.dot/.svg/.png, the "
                     "most probable")
-        ->check(CLI::PositiveNumber);
+        ->check(PositiveCheck());
     cmd->add_option("--list", args->batch.list,
                     "batch: a text file with one sequence path per line ('#' comments)");
     cmd->add_option("--shard", args->batch.shard,
                     "batch: shard I of N (0 <= I < N), round-robin over the listed scans");
     cmd->add_option("--jobs", args->batch.jobs, "batch: scans run in parallel")
-        ->check(CLI::PositiveNumber);
+        ->check(PositiveCheck());
     CLI::Option* no_gnn = AddPipelineOptions(
         *cmd, args->batch.pipeline, "batch: reconstruction and graph only (no predictions)");
     cmd->add_option("--model", args->batch.model,

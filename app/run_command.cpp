@@ -169,13 +169,13 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
                     "(the segment's surfels over 512)")
         ->check(CLI::IsMember({"count", "size"}));
     cmd->add_option("--fusion-cap", args->weight_cap, "fusion weight cap w_max")
-        ->check(CLI::PositiveNumber)
+        ->check(PositiveCheck())
         ->excludes(no_gnn);
     cmd->add_flag("--history", args->history,
                   "graph.json lists every segment's fused class after each update");
     cmd->add_option("--graph-every", args->graph_every,
                     "also write graphs/graph_NNNNNN.json after every K-th frame (K > 0)")
-        ->check(CLI::PositiveNumber);
+        ->check(PositiveCheck());
     cmd->add_option("--frame-log", args->frame_log,
                     "also write a CSV row per frame: time, map size, memory (long runs)");
     AddSourceOptions(*cmd, args->source);

@@ -274,15 +274,15 @@ void RegisterSnapshotCommand(CLI::App& app, CommandRun& run) {
     cmd->add_flag("--ui", args->ui, "the whole viewer window, panels included");
     cmd->add_option("--size", args->size, "image size WxH (instead of --width and --height)");
     cmd->add_option("--every", args->every, "batch: every K-th frame into the folder --out")
-        ->check(CLI::PositiveNumber);
+        ->check(PositiveCheck());
     cmd->add_option("--select", args->select, "map modes: highlight segment ID (or 'largest')");
     cmd->add_flag("--no-overlays", args->no_overlays, "map modes: no graph, frustum, trajectory");
     CLI::Option* no_gnn = AddPipelineOptions(*cmd, args->pipeline, "map modes: no predictions");
     cmd->add_option("--model", args->model, "model (default: the shipped one)")->excludes(no_gnn);
     cmd->add_option("--frames", args->frames, "points: number of frames fused")
-        ->check(CLI::PositiveNumber);
+        ->check(PositiveCheck());
     cmd->add_option("--frame-step", args->frame_step, "points: use every n-th selected frame")
-        ->check(CLI::PositiveNumber);
+        ->check(PositiveCheck());
     cmd->add_option("--pixel-step", args->pixel_step, "points: back-project every n-th pixel")
         ->check(CLI::Range(1, 16));
     cmd->add_option("--width", args->width, "image width, pixels")->check(CLI::Range(16, 8192));

@@ -7,10 +7,29 @@
 #include <map>
 
 namespace sgf::app {
+namespace {
+
+CLI::Validator NumberCheck(bool allow_zero) {
+    return CLI::Validator(
+        [allow_zero](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end != '\0') return "not a number: " + text;
+            if (allow_zero ? value >= 0.0 : value > 0.0) return {};
+            return std::string(allow_zero ? "must be 0 or more" : "must be greater than 0") +
+                   ", not " + text;
+        },
+        allow_zero ? "NONNEGATIVE" : "POSITIVE");
+}
+
+}  // namespace
+
+CLI::Validator PositiveCheck() { return NumberCheck(false); }
+CLI::Validator NonNegativeCheck() { return NumberCheck(true); }
 
 void AddSourceOptions(CLI::App& command, io::SourceOptions& o) {
-    command.add_option("--stride", o.stride, "use every N-th frame")->check(CLI::PositiveNumber);
-    command.add_option("--first", o.first, "first frame index used")->check(CLI::NonNegativeNumber);
+    command.add_option("--stride", o.stride, "use every N-th frame")->check(PositiveCheck());
+    command.add_option("--first", o.first, "first frame index used")->check(NonNegativeCheck());
     command.add_option("--last", o.last, "last frame index used, inclusive (-1: to the end)");
     command.add_option("--depth-min", o.depth_min_m, "depth below this is invalid, metres");
     command.add_option("--depth-max", o.depth_max_m,

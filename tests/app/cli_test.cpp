@@ -33,12 +33,21 @@ TEST(CliTest, VersionAndHelp) {
 }
 
 TEST(CliTest, UsageErrorsAreOneLineWithStatus2) {
-    for (const char* args : {"", "frobnicate", "info", "snapshot x", "info a --stride 0"}) {
+    for (const char* args :
+         {"", "frobnicate", "info", "snapshot x", "info a --stride 0",
+          "eval --data a --fusion-cap 0", "eval --data a --fusion-weight area"}) {
         const Result r = RunSgfusion(args);
         EXPECT_EQ(r.status, 2) << args << ": " << r.out;
         EXPECT_EQ(CountLines(r.out), 1) << args << ": " << r.out;
         EXPECT_EQ(r.out.rfind("sgfusion: error: ", 0), 0u) << r.out;
     }
+    // Numeric checks state the rule instead of a range up to DBL_MAX.
+    const Result stride = RunSgfusion("info a --stride 0");
+    EXPECT_NE(stride.out.find("--stride: must be greater than 0, not 0"), std::string::npos)
+        << stride.out;
+    const Result first = RunSgfusion("info a --first -2");
+    EXPECT_NE(first.out.find("--first: must be 0 or more, not -2"), std::string::npos) << first.out;
+    for (const Result& r : {stride, first}) EXPECT_LT(r.out.size(), 100u) << r.out;
 }
 
 TEST(CliTest, InfoOnTheRealSample) {
