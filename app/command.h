@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/gnn/model.h"
+#include "engine/graph/fusion.h"
 #include "engine/io/frame_source.h"
 #include "engine/pipeline/pipeline_params.h"
 
@@ -44,6 +45,17 @@ pipeline::PipelineParams MakePipelineParams(const PipelineOptions& options);
 /// 0, not 0"); CLI11's PositiveNumber and NonNegativeNumber print a range up to DBL_MAX.
 CLI::Validator PositiveCheck();
 CLI::Validator NonNegativeCheck();
+
+/// How predictions are fused (run, eval): --fusion-weight count|size and --fusion-cap W.
+struct FusionOptions {
+    std::string weight = "count";
+    float cap = graph::FusionParams{}.weight_cap;
+    /// Sets `fusion`'s weighting and cap from the options.
+    void ApplyTo(graph::FusionParams* fusion) const;
+};
+
+/// Adds --fusion-weight and --fusion-cap; returns the --fusion-cap option (for excludes()).
+CLI::Option* AddFusionOptions(CLI::App& command, FusionOptions& options);
 
 /// Adds the options every sequence-reading command shares (stride, range, depth limits).
 void AddSourceOptions(CLI::App& command, io::SourceOptions& options);

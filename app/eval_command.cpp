@@ -19,7 +19,6 @@
 #include "engine/eval/gt_scene.h"
 #include "engine/eval/segment_quality.h"
 #include "engine/gnn/model.h"
-#include "engine/graph/fusion.h"
 #include "engine/io/image_io.h"
 #include "engine/io/plot.h"
 #include "engine/pipeline/online_eval.h"
@@ -40,8 +39,7 @@ struct EvalArgs {
     std::string confusion;
     double edge_keep = 1.0;
     std::vector<std::string> modes = {"full", "incremental", "incremental_no_fusion"};
-    std::string fusion_weight = "count";
-    float weight_cap = graph::FusionParams{}.weight_cap;
+    FusionOptions fusion;
     io::SourceOptions source;
     eval::GtSurfaceParams gt;
     eval::SegmentQualityParams quality;
@@ -139,8 +137,7 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
         pipeline::OnlineParams online;
         online.sync = true;
         online.fusion.enabled = fusion;
-        online.fusion.weight_by_size = args.fusion_weight == "size";
-        online.fusion.weight_cap = args.weight_cap;
+        args.fusion.ApplyTo(&online.fusion);
         const pipeline::OnlineSceneResult r =
             pipeline::RunOnlineScene(scene, pipeline::PipelineParams{}, model, online);
         if (want(mode)) add(mode, eval::ScoreGraph(r.sample, r.prediction));
@@ -253,12 +250,7 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
         ->check(CLI::IsMember(
             {"full", "incremental", "incremental_no_fusion", "incremental_no_same_part"}));
     cmd->add_option("--cache", args->cache, "graph cache folder (default DATA/graph-cache)");
-    cmd->add_option("--fusion-weight", args->fusion_weight,
-                    "weight of one prediction in the fusion: count (1 each, the paper) or size "
-                    "(the segment's surfels over 512)")
-        ->check(CLI::IsMember({"count", "size"}));
-    cmd->add_option("--fusion-cap", args->weight_cap, "fusion weight cap w_max (incremental modes)")
-        ->check(PositiveCheck());
+    AddFusionOptions(*cmd, args->fusion);
     cmd->add_option("--confusion", args->confusion, "confusion-matrix PNG (default beside --json)");
     cmd->add_option("--json", args->json_path, "also write the metrics as JSON to this file");
     cmd->add_option("--gt-spacing", args->gt.sample_spacing_m, "GT surface sample spacing, metres");

@@ -35,8 +35,7 @@ struct RunArgs {
     PipelineOptions pipeline;
     bool sync = false;
     bool no_fusion = false;
-    float weight_cap = 100.0f;
-    std::string fusion_weight = "count";
+    FusionOptions fusion;
     bool history = false;
     int graph_every = 0;
     std::string frame_log;  // --frame-log CSV (app/frame_log.h)
@@ -83,8 +82,7 @@ int RunRun(const RunArgs& args) {
     pipeline::OnlineParams online;
     online.sync = args.sync;
     online.fusion.enabled = !args.no_fusion;
-    online.fusion.weight_cap = args.weight_cap;
-    online.fusion.weight_by_size = args.fusion_weight == "size";
+    args.fusion.ApplyTo(&online.fusion);
     online.history = args.history;
     pipeline::PipelineRunner runner(params, model ? &*model : nullptr, online);
     const pipeline::Pipeline& pipe = runner.pipeline();
@@ -164,13 +162,7 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
     cmd->add_flag("--no-fusion", args->no_fusion,
                   "keep only each node's and edge's latest prediction (no running average)")
         ->excludes(no_gnn);
-    cmd->add_option("--fusion-weight", args->fusion_weight,
-                    "weight of one prediction in the fusion: count (1 each, the paper) or size "
-                    "(the segment's surfels over 512)")
-        ->check(CLI::IsMember({"count", "size"}));
-    cmd->add_option("--fusion-cap", args->weight_cap, "fusion weight cap w_max")
-        ->check(PositiveCheck())
-        ->excludes(no_gnn);
+    AddFusionOptions(*cmd, args->fusion)->excludes(no_gnn);
     cmd->add_flag("--history", args->history,
                   "graph.json lists every segment's fused class after each update");
     cmd->add_option("--graph-every", args->graph_every,

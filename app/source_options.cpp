@@ -27,6 +27,21 @@ CLI::Validator NumberCheck(bool allow_zero) {
 CLI::Validator PositiveCheck() { return NumberCheck(false); }
 CLI::Validator NonNegativeCheck() { return NumberCheck(true); }
 
+void FusionOptions::ApplyTo(graph::FusionParams* fusion) const {
+    fusion->weight_by_size = weight == "size";
+    fusion->weight_cap = cap;
+}
+
+CLI::Option* AddFusionOptions(CLI::App& command, FusionOptions& o) {
+    command
+        .add_option("--fusion-weight", o.weight,
+                    "weight of one prediction in the fusion: count (1 each, the paper) or size "
+                    "(the segment's surfels over 512)")
+        ->check(CLI::IsMember({"count", "size"}));
+    return command.add_option("--fusion-cap", o.cap, "fusion weight cap w_max")
+        ->check(PositiveCheck());
+}
+
 void AddSourceOptions(CLI::App& command, io::SourceOptions& o) {
     command.add_option("--stride", o.stride, "use every N-th frame")->check(PositiveCheck());
     command.add_option("--first", o.first, "first frame index used")->check(NonNegativeCheck());
