@@ -70,9 +70,38 @@ void CountScene(const fs::path& path, DatasetStats* stats) {
     stats->frames += frames;
     if (frames <= 0 || !j.contains("coverage")) return;
     const json& c = j["coverage"];
+    if (!c.is_object()) throw InputError(path.string(), std::nullopt, "coverage is not an object");
     stats->mean_coverage += c.value("mean", 0.0);
     stats->min_coverage = std::min(stats->min_coverage, c.value("min", 1.0));
     ++stats->scenes_with_coverage;
+    const json objects = c.value("objects", json::array());
+    if (!objects.is_array()) {
+        throw InputError(path.string(), std::nullopt, "coverage.objects is not an array");
+    }
+    const std::string scene = path.parent_path().filename().string();
+    for (const json& o : objects) {
+        if (!o.is_object() || !o.contains("fraction") || !o["fraction"].is_number()) {
+            throw InputError(path.string(), std::nullopt, "coverage object without a fraction");
+        }
+        const std::optional<int> class_id = io::ClassIdFromName(o.value("label", std::string()));
+        if (!class_id) {
+            throw InputError(path.string(), std::nullopt, "coverage object with an unknown label");
+        }
+        ObjectCoverageEntry entry{scene, o.value("id", 0), *class_id, o["fraction"].get<double>()};
+        ++stats->objects_with_coverage;
+        stats->objects_below_half += entry.fraction < 0.5;
+        stats->coverage_sum_per_class[static_cast<std::size_t>(entry.class_id)] += entry.fraction;
+        ++stats->coverage_count_per_class[static_cast<std::size_t>(entry.class_id)];
+        // Keep the lowest few, lowest first (ties: the earlier scene and object stay first).
+        auto& low = stats->least_covered;
+        const auto at =
+            std::upper_bound(low.begin(), low.end(), entry.fraction,
+                             [](double f, const ObjectCoverageEntry& e) { return f < e.fraction; });
+        if (at - low.begin() < DatasetStats::kLeastCovered) {
+            low.insert(at, entry);
+            if (static_cast<int>(low.size()) > DatasetStats::kLeastCovered) low.pop_back();
+        }
+    }
 }
 
 }  // namespace
@@ -95,6 +124,8 @@ DatasetStats CollectStats(const std::string& dir) {
     DatasetStats stats;
     stats.instances_per_class.assign(io::kNumClasses, 0);
     stats.relationships_per_predicate.assign(io::kNumPredicates, 0);
+    stats.coverage_sum_per_class.assign(io::kNumClasses, 0.0);
+    stats.coverage_count_per_class.assign(io::kNumClasses, 0);
     for (const std::string& scene : ListSceneFolders(dir)) {
         const fs::path root(scene);
         CountObjects(root / "gt" / "objects.json", &stats);
@@ -116,17 +147,44 @@ std::string FormatStats(const DatasetStats& stats) {
                       "object coverage: mean %.3f, lowest object %.3f (%d scenes with frames)\n",
                       stats.mean_coverage, stats.min_coverage, stats.scenes_with_coverage);
         out += line;
+        std::snprintf(line, sizeof(line), "objects below half coverage: %d of %d\n",
+                      stats.objects_below_half, stats.objects_with_coverage);
+        out += line;
+        for (const ObjectCoverageEntry& e : stats.least_covered) {
+            std::snprintf(line, sizeof(line), "  %s object %d (%s): %.3f\n", e.scene.c_str(),
+                          e.object_id, std::string(io::kClassNames[e.class_id]).c_str(),
+                          e.fraction);
+            out += line;
+        }
     }
     long long total = 0;
-    out += "\n| class | instances |\n|---|---:|\n";
+    const bool coverage = stats.objects_with_coverage > 0;
+    out += coverage ? "\n| class | instances | mean coverage |\n|---|---:|---:|\n"
+                    : "\n| class | instances |\n|---|---:|\n";
     for (std::size_t i = 0; i < stats.instances_per_class.size(); ++i) {
-        std::snprintf(line, sizeof(line), "| %s | %lld |\n",
-                      std::string(io::kClassNames[i]).c_str(), stats.instances_per_class[i]);
+        std::snprintf(line, sizeof(line), "| %s | %lld |", std::string(io::kClassNames[i]).c_str(),
+                      stats.instances_per_class[i]);
         out += line;
+        const int counted =
+            i < stats.coverage_count_per_class.size() ? stats.coverage_count_per_class[i] : 0;
+        if (coverage && counted > 0) {
+            std::snprintf(line, sizeof(line), " %.3f |", stats.coverage_sum_per_class[i] / counted);
+            out += line;
+        } else if (coverage) {
+            out += " - |";
+        }
+        out += "\n";
         total += stats.instances_per_class[i];
     }
-    std::snprintf(line, sizeof(line), "| **all** | %lld |\n", total);
+    std::snprintf(line, sizeof(line), "| **all** | %lld |", total);
     out += line;
+    if (coverage) {
+        double sum = 0.0;
+        for (double v : stats.coverage_sum_per_class) sum += v;
+        std::snprintf(line, sizeof(line), " %.3f |", sum / stats.objects_with_coverage);
+        out += line;
+    }
+    out += "\n";
     total = 0;
     out += "\n| predicate | relationships |\n|---|---:|\n";
     for (std::size_t i = 0; i < stats.relationships_per_predicate.size(); ++i) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/io/image_io.h"
 #include "tests/support/cli.h"
@@ -103,6 +104,20 @@ TEST(SynthCliTest, UnwritableOutputIsStatus4AndMissingStatsInputIs3) {
     EXPECT_EQ(CountLines(r.out), 1) << r.out;
     const Result missing = RunSgfusion("synth --stats " + (TempDir("missing") / "none").string());
     EXPECT_EQ(missing.status, 3) << missing.out;
+}
+
+TEST(SynthCliTest, MalformedCoverageInSceneJsonIsNamedInOneLine) {
+    const fs::path data = TempDir("bad_coverage");
+    ASSERT_EQ(RunSgfusion("synth --out " + data.string() + std::string(kSmall)).status, 0);
+    const fs::path scene_json = data / "scene_0000" / "scene.json";
+    auto meta = nlohmann::json::parse(sgf::io::ReadTextFile(scene_json.string()));
+    meta["coverage"]["objects"][0]["label"] = "spaceship";
+    sgf::io::WriteFileAtomic(scene_json.string(), meta.dump());
+    const Result r = RunSgfusion("synth --stats " + data.string());
+    EXPECT_EQ(r.status, 3) << r.out;
+    EXPECT_EQ(CountLines(r.out), 1) << r.out;
+    EXPECT_NE(r.out.find(scene_json.string()), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("unknown label"), std::string::npos) << r.out;
 }
 
 }  // namespace

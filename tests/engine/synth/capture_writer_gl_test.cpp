@@ -3,6 +3,7 @@
 // read it back.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -204,6 +205,37 @@ TEST_F(CaptureWriterTest, StatsAndContactSheetReadTheDataset) {
     const std::string table = synth::FormatStats(stats);
     EXPECT_NE(table.find("| wall | 8 |"), std::string::npos) << table;
     EXPECT_NE(table.find("| supported by | 2 |"), std::string::npos) << table;
+
+    // Coverage, recounted from the scenes' scene.json: objects under half, the lowest five in
+    // order, and the mean per class in the class table.
+    std::vector<double> fractions;
+    double wall_sum = 0.0;
+    for (const char* name : {"scene_0000", "scene_0001"}) {
+        const auto meta =
+            nlohmann::json::parse(io::ReadTextFile((root / name / "scene.json").string()));
+        for (const auto& o : meta["coverage"]["objects"]) {
+            fractions.push_back(o["fraction"].get<double>());
+            if (o["label"] == "wall") wall_sum += o["fraction"].get<double>();
+        }
+    }
+    ASSERT_EQ(fractions.size(), 16u);
+    EXPECT_EQ(stats.objects_with_coverage, 16);
+    EXPECT_EQ(stats.objects_below_half,
+              std::count_if(fractions.begin(), fractions.end(), [](double f) { return f < 0.5; }));
+    std::sort(fractions.begin(), fractions.end());
+    ASSERT_EQ(stats.least_covered.size(), 5u);
+    for (std::size_t i = 0; i < 5; ++i) {
+        EXPECT_DOUBLE_EQ(stats.least_covered[i].fraction, fractions[i]);
+    }
+    EXPECT_DOUBLE_EQ(stats.least_covered[0].fraction, stats.min_coverage);
+    EXPECT_EQ(stats.coverage_count_per_class[io::kWallClass], 8);
+    char wall_row[64];
+    std::snprintf(wall_row, sizeof(wall_row), "| wall | 8 | %.3f |", wall_sum / 8.0);
+    EXPECT_NE(table.find(wall_row), std::string::npos) << table;
+    EXPECT_NE(table.find("objects below half coverage: " +
+                         std::to_string(stats.objects_below_half) + " of 16"),
+              std::string::npos)
+        << table;
 
     synth::ContactSheetParams sheet_params;
     sheet_params.per_scene = 2;
