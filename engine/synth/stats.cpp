@@ -66,28 +66,43 @@ void CountRelationships(const fs::path& path, DatasetStats* stats) {
 
 void CountScene(const fs::path& path, DatasetStats* stats) {
     const json j = ReadJson(path);
-    const long long frames = j.value("frames", 0LL);
+    if (j.contains("frames") && !j["frames"].is_number_integer()) {
+        throw InputError(path.string(), std::nullopt, "frames is not an integer");
+    }
+    const long long frames = j.contains("frames") ? j["frames"].get<long long>() : 0;
     stats->frames += frames;
     if (frames <= 0 || !j.contains("coverage")) return;
     const json& c = j["coverage"];
-    if (!c.is_object()) throw InputError(path.string(), std::nullopt, "coverage is not an object");
-    stats->mean_coverage += c.value("mean", 0.0);
-    stats->min_coverage = std::min(stats->min_coverage, c.value("min", 1.0));
+    auto bad = [&](const char* what) { return InputError(path.string(), std::nullopt, what); };
+    // A number under `key` of `o`, or `fallback` without one; anything else is malformed.
+    auto number = [&](const json& o, const char* key, double fallback, const char* what) {
+        if (!o.contains(key)) return fallback;
+        if (!o[key].is_number()) throw bad(what);
+        return o[key].get<double>();
+    };
+    if (!c.is_object()) throw bad("coverage is not an object");
+    stats->mean_coverage += number(c, "mean", 0.0, "coverage.mean is not a number");
+    stats->min_coverage =
+        std::min(stats->min_coverage, number(c, "min", 1.0, "coverage.min is not a number"));
     ++stats->scenes_with_coverage;
-    const json objects = c.value("objects", json::array());
-    if (!objects.is_array()) {
-        throw InputError(path.string(), std::nullopt, "coverage.objects is not an array");
-    }
+    if (!c.contains("objects")) return;
+    const json& objects = c["objects"];
+    if (!objects.is_array()) throw bad("coverage.objects is not an array");
     const std::string scene = path.parent_path().filename().string();
     for (const json& o : objects) {
         if (!o.is_object() || !o.contains("fraction") || !o["fraction"].is_number()) {
-            throw InputError(path.string(), std::nullopt, "coverage object without a fraction");
+            throw bad("coverage object without a fraction");
         }
-        const std::optional<int> class_id = io::ClassIdFromName(o.value("label", std::string()));
-        if (!class_id) {
-            throw InputError(path.string(), std::nullopt, "coverage object with an unknown label");
+        if (!o.contains("label") || !o["label"].is_string()) {
+            throw bad("coverage object without a label");
         }
-        ObjectCoverageEntry entry{scene, o.value("id", 0), *class_id, o["fraction"].get<double>()};
+        const std::optional<int> class_id = io::ClassIdFromName(o["label"].get<std::string>());
+        if (!class_id) throw bad("coverage object with an unknown label");
+        if (o.contains("id") && !o["id"].is_number_integer()) {
+            throw bad("coverage object with a non-integer id");
+        }
+        ObjectCoverageEntry entry{scene, o.contains("id") ? o["id"].get<int>() : 0, *class_id,
+                                  o["fraction"].get<double>()};
         ++stats->objects_with_coverage;
         stats->objects_below_half += entry.fraction < 0.5;
         stats->coverage_sum_per_class[static_cast<std::size_t>(entry.class_id)] += entry.fraction;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -111,13 +112,23 @@ TEST(SynthCliTest, MalformedCoverageInSceneJsonIsNamedInOneLine) {
     ASSERT_EQ(RunSgfusion("synth --out " + data.string() + std::string(kSmall)).status, 0);
     const fs::path scene_json = data / "scene_0000" / "scene.json";
     auto meta = nlohmann::json::parse(sgf::io::ReadTextFile(scene_json.string()));
-    meta["coverage"]["objects"][0]["label"] = "spaceship";
-    sgf::io::WriteFileAtomic(scene_json.string(), meta.dump());
-    const Result r = RunSgfusion("synth --stats " + data.string());
-    EXPECT_EQ(r.status, 3) << r.out;
-    EXPECT_EQ(CountLines(r.out), 1) << r.out;
-    EXPECT_NE(r.out.find(scene_json.string()), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("unknown label"), std::string::npos) << r.out;
+    const auto good = meta;
+    for (const auto& [change, reason] :
+         {std::pair{"label", "unknown label"}, std::pair{"id", "non-integer id"},
+          std::pair{"fraction", "without a fraction"}, std::pair{"frames", "frames is not"}}) {
+        meta = good;
+        if (std::string(change) == "frames") {
+            meta["frames"] = "five";
+        } else {
+            meta["coverage"]["objects"][0][change] = "spaceship";
+        }
+        sgf::io::WriteFileAtomic(scene_json.string(), meta.dump());
+        const Result r = RunSgfusion("synth --stats " + data.string());
+        EXPECT_EQ(r.status, 3) << change << ": " << r.out;
+        EXPECT_EQ(CountLines(r.out), 1) << r.out;
+        EXPECT_NE(r.out.find(scene_json.string()), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find(reason), std::string::npos) << change << ": " << r.out;
+    }
 }
 
 }  // namespace
