@@ -98,6 +98,7 @@ int RunGenerate(const SynthArgs& args) {
     int written = 0, skipped = 0;
     long long frames = 0;
     double frame_seconds = 0.0, reach_seconds = 0.0, coverage_sum = 0.0;
+    int objects = 0, below_half = 0;
     for (int i = 0; i < args.scenes; ++i) {
         const std::string name = synth::SceneFolderName(i);
         const std::string folder = (fs::path(args.out) / name).string();
@@ -120,6 +121,10 @@ int RunGenerate(const SynthArgs& args) {
         frame_seconds += result.frame_seconds;
         reach_seconds += result.reach_seconds;
         coverage_sum += synth::MeanCoverage(result.coverage);
+        for (const synth::ObjectCoverage& c : result.coverage) {
+            ++objects;
+            below_half += c.Fraction() < 0.5;
+        }
     }
     progress.Clear();
     const double seconds =
@@ -134,6 +139,9 @@ int RunGenerate(const SynthArgs& args) {
             "(reachable views {:.1f} s per scene)\n",
             frames / frame_seconds, args.width, args.height, coverage_sum / written,
             reach_seconds / written);
+        std::cout << fmt::format(
+            "objects below half coverage: {} of {} (synth --stats {} lists the lowest)\n",
+            below_half, objects, args.out);
     }
     return 0;
 }

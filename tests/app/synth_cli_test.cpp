@@ -65,10 +65,9 @@ TEST(SynthCliTest, RerunsSkipFinishedScenesAndAreByteIdentical) {
 TEST(SynthCliTest, StatsAndContactSheet) {
     const fs::path root = TempDir("stats");
     const std::string data = (root / "data").string();
-    ASSERT_EQ(RunSgfusion("synth --out " + data +
-                          " --scenes 2 --seed 4 --frames 3 --width 160 --height 120")
-                  .status,
-              0);
+    const Result written = RunSgfusion("synth --out " + data +
+                                       " --scenes 2 --seed 4 --frames 3 --width 160 --height 120");
+    ASSERT_EQ(written.status, 0) << written.out;
     ASSERT_EQ(RunSgfusion("synth --out " + data + " --scenes 3 --seed 4 --frames 0").status, 0);
     const Result stats = RunSgfusion("synth --stats " + data);
     ASSERT_EQ(stats.status, 0) << stats.out;
@@ -76,6 +75,17 @@ TEST(SynthCliTest, StatsAndContactSheet) {
     EXPECT_NE(stats.out.find("frames: 6"), std::string::npos) << stats.out;
     EXPECT_NE(stats.out.find("| wall |"), std::string::npos) << stats.out;
     EXPECT_NE(stats.out.find("| standing on |"), std::string::npos) << stats.out;
+    // synth counts the objects below half coverage as it writes; --stats from the files.
+    const std::string key = "objects below half coverage: ";
+    const std::size_t at_synth = written.out.find(key), at_stats = stats.out.find(key);
+    ASSERT_NE(at_synth, std::string::npos) << written.out;
+    ASSERT_NE(at_stats, std::string::npos) << stats.out;
+    auto count_after = [&](const std::string& text, std::size_t at) {
+        const std::size_t from = at + key.size();
+        return text.substr(from, text.find_first_of(" \n(", text.find(" of ", from) + 4) - from);
+    };
+    EXPECT_EQ(count_after(written.out, at_synth), count_after(stats.out, at_stats));
+    EXPECT_NE(count_after(stats.out, at_stats).find(" of "), std::string::npos);
     const std::string png = (root / "sheet.png").string();
     const Result sheet =
         RunSgfusion("synth --contact-sheet " + data + " --out " + png + " --per-scene 2");
