@@ -123,7 +123,7 @@ int RunGenerate(const SynthArgs& args) {
         coverage_sum += synth::MeanCoverage(result.coverage);
         for (const synth::ObjectCoverage& c : result.coverage) {
             ++objects;
-            below_half += c.Fraction() < 0.5;
+            below_half += c.Fraction() < synth::kPoorCoverage;
         }
     }
     progress.Clear();

@@ -102,4 +102,8 @@ private:
 /// Mean of ObjectCoverage::Fraction over `coverage` (0 when empty).
 double MeanCoverage(const std::vector<ObjectCoverage>& coverage);
 
+/// Objects whose coverage fraction is below this are reported as poorly covered (the issue's
+/// "most of every object's visible surface"): by `synth` and `synth --stats`.
+inline constexpr double kPoorCoverage = 0.5;
+
 }  // namespace sgf::synth

@@ -9,6 +9,7 @@
 #include "engine/core/error.h"
 #include "engine/io/image_io.h"
 #include "engine/io/label_set.h"
+#include "engine/synth/coverage.h"
 
 namespace sgf::synth {
 namespace {
@@ -104,7 +105,7 @@ void CountScene(const fs::path& path, DatasetStats* stats) {
         ObjectCoverageEntry entry{scene, o.contains("id") ? o["id"].get<int>() : 0, *class_id,
                                   o["fraction"].get<double>()};
         ++stats->objects_with_coverage;
-        stats->objects_below_half += entry.fraction < 0.5;
+        stats->objects_below_half += entry.fraction < kPoorCoverage;
         stats->coverage_sum_per_class[static_cast<std::size_t>(entry.class_id)] += entry.fraction;
         ++stats->coverage_count_per_class[static_cast<std::size_t>(entry.class_id)];
         // Keep the lowest few, lowest first (ties: the earlier scene and object stay first).

@@ -26,7 +26,7 @@ struct DatasetStats {
     double min_coverage = 1.0;   ///< smallest per-object coverage over those scenes
     int scenes_with_coverage = 0;
     int objects_with_coverage = 0;                   ///< objects of those scenes
-    int objects_below_half = 0;                      ///< of them, with coverage under 0.5
+    int objects_below_half = 0;                      ///< of them, under kPoorCoverage (0.5)
     std::vector<double> coverage_sum_per_class;      ///< sum of object coverage, by class id
     std::vector<int> coverage_count_per_class;       ///< objects counted in it, by class id
     std::vector<ObjectCoverageEntry> least_covered;  ///< the kLeastCovered lowest, lowest first
