@@ -38,6 +38,7 @@ struct EvalArgs {
     std::string cache;
     std::string confusion;
     double edge_keep = 1.0;
+    eval::GraphMetricParams metric;
     std::vector<std::string> modes = {"full", "incremental", "incremental_no_fusion"};
     FusionOptions fusion;
     io::SourceOptions source;
@@ -51,6 +52,7 @@ nlohmann::json QualityJson(const eval::SegmentQuality& q) {
             {"coverage", q.coverage},
             {"matched_surfel_share", q.matched_surfel_share},
             {"unassigned_share", q.unassigned_share},
+            {"unlabelled_share", q.unlabelled_share},
             {"segments", q.segments},
             {"surfels", q.surfels},
             {"instances", q.instances.size()}};
@@ -59,9 +61,9 @@ nlohmann::json QualityJson(const eval::SegmentQuality& q) {
 std::string QualityLine(const std::string& name, const eval::SegmentQuality& q) {
     return fmt::format(
         "{:<14} purity {:.3f}  under-seg {:.3f}  coverage {:.3f}  matched {:.3f}  "
-        "({} segments, {} surfels)",
-        name, q.purity, q.undersegmentation, q.coverage, q.matched_surfel_share, q.segments,
-        q.surfels);
+        "unlabelled {:.3f}  ({} segments, {} surfels)",
+        name, q.purity, q.undersegmentation, q.coverage, q.matched_surfel_share, q.unlabelled_share,
+        q.segments, q.surfels);
 }
 
 eval::SegmentQuality EvaluateScene(const std::string& folder, const EvalArgs& args) {
@@ -95,13 +97,19 @@ void PrintGraphMetrics(const std::string& mode, const eval::GraphMetrics& m) {
         mode, m.scenes, m.nodes, m.predicate_pairs, Pct(m.object_r1), Pct(m.object_r3),
         Pct(m.predicate_r1), Pct(m.predicate_r2), Pct(m.relationship_r1), Pct(m.relationship_r3),
         Pct(m.segment_miou), Pct(m.miou), m.pq, m.sq, m.rq);
-    std::cout << "  per class IoU (segments / surfels):\n";
+    std::cout << "  per class: IoU (segments / surfels), panoptic PQ / SQ / RQ and matches\n";
     for (int k = 0; k < io::kNumClasses; ++k) {
         const auto u = static_cast<std::size_t>(k);
-        if (m.class_iou[u] < 0 && m.surfel_iou[u] < 0) continue;
-        std::cout << fmt::format("    {:<16} {:>6} {:>6}\n", io::kClassNames[u],
-                                 m.class_iou[u] < 0 ? "-" : Pct(m.class_iou[u]),
-                                 m.surfel_iou[u] < 0 ? "-" : Pct(m.surfel_iou[u]));
+        if (m.class_iou[u] < 0 && m.surfel_iou[u] < 0 && m.class_pq[u] < 0) continue;
+        const auto num = [](double v) {
+            return v < 0 ? std::string("-") : fmt::format("{:.1f}", v);
+        };
+        std::cout << fmt::format(
+            "    {:<16} {:>6} {:>6}   {:>5} {:>5} {:>5}   tp {:>3} fp {:>3} fn {:>3}\n",
+            io::kClassNames[u], m.class_iou[u] < 0 ? "-" : Pct(m.class_iou[u]),
+            m.surfel_iou[u] < 0 ? "-" : Pct(m.surfel_iou[u]), num(m.class_pq[u]),
+            num(m.class_sq[u]), num(m.class_rq[u]), m.class_pq_tp[u], m.class_pq_fp[u],
+            m.class_pq_fn[u]);
     }
 }
 
@@ -129,7 +137,7 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
         const graph::GraphSample final_graph =
             args.edge_keep < 1.0 ? graph::SubsampleEdges(graphs.back(), args.edge_keep, 17)
                                  : graphs.back();
-        add("full", eval::ScoreGraph(final_graph, model.Predict(final_graph)));
+        add("full", eval::ScoreGraph(final_graph, model.Predict(final_graph), args.metric));
     }
     for (const bool fusion : {true, false}) {
         const std::string mode = fusion ? "incremental" : "incremental_no_fusion";
@@ -140,9 +148,9 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
         args.fusion.ApplyTo(&online.fusion);
         const pipeline::OnlineSceneResult r =
             pipeline::RunOnlineScene(scene, pipeline::PipelineParams{}, model, online);
-        if (want(mode)) add(mode, eval::ScoreGraph(r.sample, r.prediction));
+        if (want(mode)) add(mode, eval::ScoreGraph(r.sample, r.prediction, args.metric));
         if (fusion && want("incremental_no_same_part")) {
-            eval::GraphMetricParams alone;
+            eval::GraphMetricParams alone = args.metric;
             alone.same_part_threshold = 2.0f;  // no edge joins two segments
             add("incremental_no_same_part", eval::ScoreGraph(r.sample, r.prediction, alone));
         }
@@ -243,6 +251,9 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--edge-keep", args->edge_keep,
                     "keep this share of neighbour edges (the paper's 50% ablation)")
         ->check(CLI::Range(0.01, 1.0));
+    cmd->add_option("--same-part-threshold", args->metric.same_part_threshold,
+                    "instances: a same part edge joins its ends at this probability (default 0.5)")
+        ->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--modes", args->modes,
                     "modes to score: full incremental incremental_no_fusion "
                     "incremental_no_same_part (default: the first three)")

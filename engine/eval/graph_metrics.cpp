@@ -195,28 +195,39 @@ GraphMetrics Finish(const GraphMetricCounts& c) {
         m.surfel_iou[u] = st > 0 ? ratio(c.surfel_tp[u], st) : -1.0;
         if (st > 0) surf_sum += m.surfel_iou[u], ++surf_n;
         const double denom = c.pq_tp[u] + 0.5 * c.pq_fp[u] + 0.5 * c.pq_fn[u];
+        m.class_pq_tp[u] = c.pq_tp[u], m.class_pq_fp[u] = c.pq_fp[u], m.class_pq_fn[u] = c.pq_fn[u];
+        m.class_pq[u] = m.class_sq[u] = m.class_rq[u] = -1.0;
         if (denom > 0) {
-            pq_sum += c.pq_iou[u] / denom;
-            sq_sum += c.pq_tp[u] > 0 ? c.pq_iou[u] / c.pq_tp[u] : 0.0;
-            rq_sum += c.pq_tp[u] / denom;
+            m.class_pq[u] = 100.0 * c.pq_iou[u] / denom;
+            m.class_sq[u] = c.pq_tp[u] > 0 ? 100.0 * c.pq_iou[u] / c.pq_tp[u] : 0.0;
+            m.class_rq[u] = 100.0 * c.pq_tp[u] / denom;
+            pq_sum += m.class_pq[u];
+            sq_sum += m.class_sq[u];
+            rq_sum += m.class_rq[u];
             ++pq_n;
         }
     }
     m.segment_miou = seg_n ? seg_sum / seg_n : 0.0;
     m.miou = surf_n ? surf_sum / surf_n : 0.0;
-    m.pq = pq_n ? 100.0 * pq_sum / pq_n : 0.0;
-    m.sq = pq_n ? 100.0 * sq_sum / pq_n : 0.0;
-    m.rq = pq_n ? 100.0 * rq_sum / pq_n : 0.0;
+    m.pq = pq_n ? pq_sum / pq_n : 0.0;
+    m.sq = pq_n ? sq_sum / pq_n : 0.0;
+    m.rq = pq_n ? rq_sum / pq_n : 0.0;
     return m;
 }
 
 std::string GraphMetricsJson(const GraphMetrics& m) {
     nlohmann::json seg = nlohmann::json::object(), surf = nlohmann::json::object();
+    nlohmann::json panoptic = nlohmann::json::object();
     for (int k = 0; k < io::kNumClasses; ++k) {
         const auto u = static_cast<std::size_t>(k);
         const std::string name(io::kClassNames[u]);
         if (m.class_iou[u] >= 0) seg[name] = m.class_iou[u];
         if (m.surfel_iou[u] >= 0) surf[name] = m.surfel_iou[u];
+        if (m.class_pq[u] >= 0) {
+            panoptic[name] = {{"pq", m.class_pq[u]},    {"sq", m.class_sq[u]},
+                              {"rq", m.class_rq[u]},    {"tp", m.class_pq_tp[u]},
+                              {"fp", m.class_pq_fp[u]}, {"fn", m.class_pq_fn[u]}};
+        }
     }
     const nlohmann::json j = {{"object_r1", m.object_r1},
                               {"object_r3", m.object_r3},
@@ -231,6 +242,7 @@ std::string GraphMetricsJson(const GraphMetrics& m) {
                               {"rq", m.rq},
                               {"segment_iou", seg},
                               {"surfel_iou", surf},
+                              {"panoptic_class", panoptic},
                               {"scenes", m.scenes},
                               {"nodes", m.nodes},
                               {"predicate_pairs", m.predicate_pairs},

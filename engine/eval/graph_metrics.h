@@ -48,6 +48,11 @@ struct GraphMetrics {
     double pq = 0, sq = 0, rq = 0;
     std::array<double, io::kNumClasses> class_iou{};   ///< segment level, -1 when absent
     std::array<double, io::kNumClasses> surfel_iou{};  ///< surfel level, -1 when absent
+    /// Panoptic figures per class (percent, -1 when the class has no instance on either side)
+    /// and the matches behind them: true positives (IoU > 0.5), unmatched predictions (fp) and
+    /// unmatched ground truth (fn).
+    std::array<double, io::kNumClasses> class_pq{}, class_sq{}, class_rq{};
+    std::array<std::int64_t, io::kNumClasses> class_pq_tp{}, class_pq_fp{}, class_pq_fn{};
     int scenes = 0;
     std::int64_t nodes = 0, predicate_pairs = 0, triplets = 0;
 };

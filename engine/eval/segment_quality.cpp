@@ -23,7 +23,10 @@ SegmentQuality EvaluateSegments(const GtSurface& gt, const std::vector<Eigen::Ve
     std::map<std::int64_t, std::map<std::uint32_t, std::size_t>> histogram;
     std::size_t unassigned = 0;
     for (std::size_t i = 0; i < positions.size(); ++i) {
-        if (segment[i] <= 0) continue;
+        if (segment[i] <= 0) {
+            ++q.unlabelled;
+            continue;
+        }
         ++q.surfels;
         const long long nearest = gt_grid.Nearest(positions[i], params.assign_distance_m);
         if (nearest < 0) {
@@ -56,6 +59,8 @@ SegmentQuality EvaluateSegments(const GtSurface& gt, const std::vector<Eigen::Ve
     q.undersegmentation = q.segments ? static_cast<double>(under) / q.segments : 0.0;
     q.matched_surfel_share = assigned ? static_cast<double>(matched) / assigned : 0.0;
     q.unassigned_share = q.surfels ? static_cast<double>(unassigned) / q.surfels : 0.0;
+    q.unlabelled_share =
+        positions.empty() ? 0.0 : static_cast<double>(q.unlabelled) / positions.size();
 
     // Coverage: visible GT samples with a surfel nearby, per instance.
     std::vector<std::uint8_t> covered(gt.size(), 0);
@@ -101,11 +106,14 @@ SegmentQuality Combine(const std::vector<SegmentQuality>& scenes) {
         }
         all.segments += s.segments;
         all.surfels += s.surfels;
+        all.unlabelled += s.unlabelled;
     }
     all.purity = assigned_surfels > 0 ? purity / assigned_surfels : 0.0;
     all.matched_surfel_share = assigned_surfels > 0 ? matched / assigned_surfels : 0.0;
     all.undersegmentation = all.segments ? under / static_cast<double>(all.segments) : 0.0;
     all.unassigned_share = all.surfels ? unassigned / static_cast<double>(all.surfels) : 0.0;
+    const double given = static_cast<double>(all.surfels + all.unlabelled);
+    all.unlabelled_share = given > 0 ? static_cast<double>(all.unlabelled) / given : 0.0;
     all.coverage = all.instances.empty() ? 0.0 : coverage / all.instances.size();
     return all;
 }

@@ -36,8 +36,12 @@ struct SegmentQuality {
     double coverage = 0.0;              ///< mean over instances of covered visible GT surface
     double matched_surfel_share = 0.0;  ///< share of assigned surfels in matched segments
     double unassigned_share = 0.0;      ///< surfels with no GT surface nearby (noise, outliers)
-    std::size_t segments = 0;           ///< segments with at least one assigned surfel
-    std::size_t surfels = 0;            ///< surfels evaluated
+    /// Stable surfels of no segment (label 0: boundary pixels no region took), as a share of
+    /// all stable surfels given; they are outside every figure above but coverage.
+    double unlabelled_share = 0.0;
+    std::size_t unlabelled = 0;               ///< their count
+    std::size_t segments = 0;                 ///< segments with at least one assigned surfel
+    std::size_t surfels = 0;                  ///< surfels evaluated
     std::vector<InstanceCoverage> instances;  ///< instances with visible surface
 };
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/eval/graph_labels.h"
 #include "tests/engine/gnn/toy_graphs.h"
 
@@ -73,6 +75,20 @@ TEST(GraphMetricsTest, MissingSamePartSplitsTheInstance) {
     // Chair: each half has IoU 0.5, not a match (> 0.5 needed): 0 TP, 2 FP, 1 FN; floor: 1 TP.
     EXPECT_NEAR(m.pq, 50.0, 1e-9);
     EXPECT_LT(m.predicate_r1, 1.0);
+    // The per-class figures behind the mean.
+    const std::size_t chair = 4;  // the chair's class id in Scene()
+    EXPECT_EQ(m.class_pq_tp[chair], 0);
+    EXPECT_EQ(m.class_pq_fp[chair], 2);
+    EXPECT_EQ(m.class_pq_fn[chair], 1);
+    EXPECT_DOUBLE_EQ(m.class_pq[chair], 0.0);
+    const auto floor = static_cast<std::size_t>(io::kFloorClass);
+    EXPECT_DOUBLE_EQ(m.class_pq[floor], 100.0);
+    EXPECT_EQ(m.class_pq_tp[floor], 1);
+    EXPECT_DOUBLE_EQ(m.class_pq[3], -1.0);  // bed (class 3): absent
+    const nlohmann::json j = nlohmann::json::parse(GraphMetricsJson(m));
+    EXPECT_EQ(j["panoptic_class"]["chair"]["fp"], 2);
+    EXPECT_DOUBLE_EQ(j["panoptic_class"]["floor"]["pq"].get<double>(), 100.0);
+    EXPECT_FALSE(j["panoptic_class"].contains("bed"));
 }
 
 TEST(GraphMetricsTest, WrongClassesLowerRecallAndIoU) {

@@ -53,6 +53,8 @@ TEST(SegmentQualityTest, MixedSegmentIsUnderSegmentedAndUnmatched) {
     const SegmentQuality q = EvaluateSegments(gt, p, seg);
     EXPECT_EQ(q.surfels, 1001u);
     EXPECT_NEAR(q.unassigned_share, 1.0 / 1001.0, 1e-12);
+    EXPECT_EQ(q.unlabelled, 1u);  // reported, outside the other figures
+    EXPECT_NEAR(q.unlabelled_share, 1.0 / 1002.0, 1e-12);
     EXPECT_NEAR(q.purity, (300.0 + 500.0) / 1000.0, 1e-12);
     EXPECT_NEAR(q.undersegmentation, 0.5, 1e-12);
     EXPECT_NEAR(q.matched_surfel_share, 500.0 / 1000.0, 1e-12);
@@ -65,7 +67,10 @@ TEST(SegmentQualityTest, CombineWeightsBySurfelsAndSegments) {
     SegmentQuality a, b;
     a.purity = 1.0, a.surfels = 100, a.segments = 1, a.matched_surfel_share = 1.0;
     b.purity = 0.5, b.surfels = 300, b.segments = 3, b.undersegmentation = 1.0 / 3.0;
+    b.unlabelled = 100;
     const SegmentQuality all = Combine({a, b});
+    EXPECT_EQ(all.unlabelled, 100u);
+    EXPECT_NEAR(all.unlabelled_share, 100.0 / 500.0, 1e-12);
     EXPECT_NEAR(all.purity, (100 * 1.0 + 300 * 0.5) / 400.0, 1e-12);
     EXPECT_NEAR(all.matched_surfel_share, 100.0 / 400.0, 1e-12);
     EXPECT_NEAR(all.undersegmentation, 1.0 / 4.0, 1e-12);
