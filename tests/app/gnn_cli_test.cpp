@@ -151,6 +151,29 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     }
     EXPECT_GT(j.at("scenes").at(0).at("updates").get<int>(), 5);
     EXPECT_EQ(j.at("scenes").at(0).at("unpredicted_nodes").get<int>(), 0);
+    // Per-class panoptic figures: their mean is the PQ; walls and floors (stuff) all match.
+    double class_pq_sum = 0;
+    for (const auto& [name, c] : full.at("panoptic_class").items()) {
+        class_pq_sum += c.at("pq").get<double>();
+        EXPECT_NEAR(c.at("pq").get<double>(),
+                    c.at("sq").get<double>() * c.at("rq").get<double>() / 100.0, 1e-6)
+            << name;
+    }
+    EXPECT_NEAR(class_pq_sum / static_cast<double>(full.at("panoptic_class").size()),
+                full.at("pq").get<double>(), 1e-6);
+    EXPECT_EQ(full.at("panoptic_class").at("floor").at("tp"), 2);
+    // No same part edge can reach probability 1: every segment is its own instance, objects
+    // made of several segments no longer match (the graphs come from the cache; measured PQ
+    // 46.0 against 68.3).
+    const fs::path alone_json = dir / "alone.json";
+    const Result alone =
+        RunSgfusion("eval --data " + (dir / "data").string() +
+                    " --modes full --same-part-threshold 1 --json " + alone_json.string());
+    ASSERT_EQ(alone.status, 0) << alone.out;
+    const nlohmann::json alone_all = ReadJson(alone_json);
+    const nlohmann::json& a = alone_all.at("modes").at("full");
+    EXPECT_EQ(a.at("object_r1"), full.at("object_r1"));
+    EXPECT_LT(a.at("pq").get<double>(), full.at("pq").get<double>() - 5.0) << alone.out;
     fs::remove_all(dir);
 }
 
