@@ -17,7 +17,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SegmentationParams, normal_dot_m
                                                 normal_dot_min_fine, convex_normal_dot_min,
                                                 concavity_tolerance_rel, plane_dist_rel,
                                                 depth_jump_rel, eight_connected, min_region_px,
-                                                edge_fill_iterations)
+                                                edge_fill_iterations, edge_fill_on_plane)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(FusionParams, index_map_scale, assoc_depth_rel,
                                                 assoc_depth_abs_m, assoc_normal_dot_min,
                                                 confidence_max, stable_confidence,

@@ -130,11 +130,16 @@ int FrameSegmenter::GrowRegions(const FrameGeometry& g, Image<int>* labels) {
 
 // Edge pixels would otherwise leave a gap of unlabelled surfels along every boundary. Each pass
 // gives an edge pixel the region of the adjacent labelled pixel nearest in depth (within the
-// depth-jump tolerance), reading the previous pass so regions grow by one pixel per pass.
+// depth-jump tolerance), reading the previous pass so regions grow by one pixel per pass. With
+// edge_fill_on_plane the pixel must also lie on that neighbour's tangent plane (the edge test's
+// plane tolerance): the rim of a small object in front of a wall or a shelf back stays off the
+// wall's region instead of joining it across the depth step.
 void FrameSegmenter::FillEdges(const FrameGeometry& g, Image<int>* labels) {
     const int w = g.width(), h = g.height();
     int* lab = labels->data();
     const float* depth = g.depth_m.data();
+    const Eigen::Vector3f* vertex = g.vertex_camera.data();
+    const Eigen::Vector3f* normal = g.normal_camera.data();
     for (int it = 0; it < params_.edge_fill_iterations; ++it) {
         scratch_ = *labels;
         const int* prev = scratch_.data();
@@ -144,12 +149,17 @@ void FrameSegmenter::FillEdges(const FrameGeometry& g, Image<int>* labels) {
                 const int i = y * w + x;
                 if (!edges_.data()[i] || prev[i] != 0 || depth[i] <= 0.0f) continue;
                 const float tol = params_.depth_jump_rel * depth[i];
+                const float plane_tol = params_.plane_dist_rel * depth[i] * depth[i];
                 float best = tol;
                 int best_label = 0;
                 for (int k = 0; k < 4; ++k) {
                     const int xj = x + kDx4[k], yj = y + kDy4[k];
                     if (xj < 0 || yj < 0 || xj >= w || yj >= h) continue;
                     const int j = yj * w + xj;
+                    if (params_.edge_fill_on_plane &&
+                        (normal[j].squaredNorm() == 0.0f ||
+                         std::abs((vertex[i] - vertex[j]).dot(normal[j])) > plane_tol))
+                        continue;
                     const float dz = std::abs(depth[j] - depth[i]);
                     if (prev[j] != 0 && dz <= best) best = dz, best_label = prev[j];
                 }

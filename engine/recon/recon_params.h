@@ -35,15 +35,17 @@ struct SegmentationParams {
     float concavity_tolerance_rel = 0.001f;  ///< a pixel pair counts as concave only when
                                              ///< (n_i - n_j).(v_i - v_j) < -this * z_i (metres;
                                              ///< noise margin), >= 0
-    float plane_dist_rel = 0.002f;  ///< depth edge when either of two neighbours is further than
-                                    ///< this times z^2 (z in metres) from the other's tangent
-                                    ///< plane, 1/m, > 0
-    float depth_jump_rel = 0.1f;    ///< depth edge when neighbouring depths differ by more than
-                                    ///< this share, (0,1]
-    bool eight_connected = false;   ///< region growing over 8 neighbours instead of 4
-    int min_region_px = 30;         ///< smaller regions are unlabelled (0), working pixels, >= 1
-    int edge_fill_iterations = 2;   ///< edge pixels join the best adjacent region this many
-                                    ///< pixels deep, >= 0
+    float plane_dist_rel = 0.002f;    ///< depth edge when either of two neighbours is further than
+                                      ///< this times z^2 (z in metres) from the other's tangent
+                                      ///< plane, 1/m, > 0
+    float depth_jump_rel = 0.1f;      ///< depth edge when neighbouring depths differ by more than
+                                      ///< this share, (0,1]
+    bool eight_connected = false;     ///< region growing over 8 neighbours instead of 4
+    int min_region_px = 30;           ///< smaller regions are unlabelled (0), working pixels, >= 1
+    int edge_fill_iterations = 2;     ///< edge pixels join the best adjacent region this many
+                                      ///< pixels deep, >= 0
+    bool edge_fill_on_plane = false;  ///< ... only a region whose tangent plane they lie on
+                                      ///< (within plane_dist_rel * z^2); docs/PIPELINE.md
 };
 
 /// Projective association and surfel fusion.

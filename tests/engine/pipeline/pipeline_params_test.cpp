@@ -33,6 +33,7 @@ PipelineParams Changed() {
     s.eight_connected = true;
     s.min_region_px = 11;
     s.edge_fill_iterations = 3;
+    s.edge_fill_on_plane = true;
     auto& f = p.recon.fusion;
     f.index_map_scale = 2;
     f.assoc_depth_rel = 0.04f;
@@ -88,6 +89,7 @@ TEST(PipelineParamsTest, JsonRoundTripKeepsEveryMember) {
     EXPECT_EQ(b.segmentation.eight_connected, a.segmentation.eight_connected);
     EXPECT_EQ(b.segmentation.min_region_px, a.segmentation.min_region_px);
     EXPECT_EQ(b.segmentation.edge_fill_iterations, a.segmentation.edge_fill_iterations);
+    EXPECT_EQ(b.segmentation.edge_fill_on_plane, a.segmentation.edge_fill_on_plane);
     EXPECT_EQ(b.fusion.index_map_scale, a.fusion.index_map_scale);
     EXPECT_EQ(b.fusion.assoc_depth_rel, a.fusion.assoc_depth_rel);
     EXPECT_EQ(b.fusion.assoc_depth_abs_m, a.fusion.assoc_depth_abs_m);
