@@ -98,12 +98,10 @@ void PrintGraphMetrics(const std::string& mode, const eval::GraphMetrics& m) {
         Pct(m.predicate_r1), Pct(m.predicate_r2), Pct(m.relationship_r1), Pct(m.relationship_r3),
         Pct(m.segment_miou), Pct(m.miou), m.pq, m.sq, m.rq);
     std::cout << "  per class: IoU (segments / surfels), panoptic PQ / SQ / RQ and matches\n";
+    const auto num = [](double v) { return v < 0 ? std::string("-") : fmt::format("{:.1f}", v); };
     for (int k = 0; k < io::kNumClasses; ++k) {
         const auto u = static_cast<std::size_t>(k);
         if (m.class_iou[u] < 0 && m.surfel_iou[u] < 0 && m.class_pq[u] < 0) continue;
-        const auto num = [](double v) {
-            return v < 0 ? std::string("-") : fmt::format("{:.1f}", v);
-        };
         std::cout << fmt::format(
             "    {:<16} {:>6} {:>6}   {:>5} {:>5} {:>5}   tp {:>3} fp {:>3} fn {:>3}\n",
             io::kClassNames[u], m.class_iou[u] < 0 ? "-" : Pct(m.class_iou[u]),
