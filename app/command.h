@@ -30,15 +30,19 @@ using CommandRun = std::function<int()>;
 
 /// Pipeline options shared by the commands that run it (run, bench).
 struct PipelineOptions {
-    bool no_gnn = false;     ///< reconstruction and graph only
-    int working_level = -1;  ///< segmentation pyramid level, -1: the ReconParams default
+    bool no_gnn = false;      ///< reconstruction and graph only
+    int working_level = -1;   ///< segmentation pyramid level, -1: the ReconParams default
+    std::string params_file;  ///< --params: PipelineParams JSON, empty: the defaults
 };
 
-/// Adds --no-gnn and --working-level; returns the --no-gnn option (for excludes()).
+/// Adds --no-gnn, --working-level and --params; returns the --no-gnn option (for excludes()).
 CLI::Option* AddPipelineOptions(CLI::App& command, PipelineOptions& options,
                                 const std::string& no_gnn_help);
+/// Adds --params FILE alone (commands without --no-gnn).
+void AddParamsOption(CLI::App& command, PipelineOptions& options);
 
-/// The pipeline parameters the options ask for.
+/// The pipeline parameters the options ask for: the --params file (checked; InputError naming
+/// it otherwise) or the defaults, then --working-level.
 pipeline::PipelineParams MakePipelineParams(const PipelineOptions& options);
 
 /// Checks for numeric options whose message states the rule ("--stride: must be greater than

@@ -39,6 +39,8 @@ struct EvalArgs {
     std::string confusion;
     double edge_keep = 1.0;
     eval::GraphMetricParams metric;
+    PipelineOptions pipeline;         ///< --params
+    pipeline::PipelineParams params;  ///< loaded from it before the first scene
     std::vector<std::string> modes = {"full", "incremental", "incremental_no_fusion"};
     FusionOptions fusion;
     io::SourceOptions source;
@@ -68,7 +70,7 @@ std::string QualityLine(const std::string& name, const eval::SegmentQuality& q) 
 
 eval::SegmentQuality EvaluateScene(const std::string& folder, const EvalArgs& args) {
     auto source = io::OpenFrameSource(folder, args.source);
-    pipeline::Pipeline pipe;
+    pipeline::Pipeline pipe(args.params);
     FrameProgress progress;
     pipeline::RunSequence(*source, pipe, [&](std::size_t done, std::size_t total) {
         progress.Show(folder.c_str(), done, total);
@@ -130,8 +132,8 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
     if (want("full")) {
         pipeline::ExtractParams extract;
         extract.fractions = {1.0};
-        const auto graphs = pipeline::LoadOrExtractTrainingGraphs(
-            scene, cache, pipeline::PipelineParams{}, extract);
+        const auto graphs =
+            pipeline::LoadOrExtractTrainingGraphs(scene, cache, args.params, extract);
         const graph::GraphSample final_graph =
             args.edge_keep < 1.0 ? graph::SubsampleEdges(graphs.back(), args.edge_keep, 17)
                                  : graphs.back();
@@ -145,7 +147,7 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
         online.fusion.enabled = fusion;
         args.fusion.ApplyTo(&online.fusion);
         const pipeline::OnlineSceneResult r =
-            pipeline::RunOnlineScene(scene, pipeline::PipelineParams{}, model, online);
+            pipeline::RunOnlineScene(scene, args.params, model, online);
         if (want(mode)) add(mode, eval::ScoreGraph(r.sample, r.prediction, args.metric));
         if (fusion && want("incremental_no_same_part")) {
             eval::GraphMetricParams alone = args.metric;
@@ -209,7 +211,8 @@ int RunGraphEval(const EvalArgs& args) {
     return 0;
 }
 
-int RunEval(const EvalArgs& args) {
+int RunEval(EvalArgs args) {
+    args.params = MakePipelineParams(args.pipeline);  // a bad --params file fails before any work
     if (!args.segments) return RunGraphEval(args);
     const std::vector<std::string> folders = synth::ListSceneFolders(args.data);
     if (folders.empty()) throw InputError(args.data, std::nullopt, "no generated scenes in it");
@@ -249,6 +252,7 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--edge-keep", args->edge_keep,
                     "keep this share of neighbour edges (the paper's 50% ablation)")
         ->check(CLI::Range(0.01, 1.0));
+    AddParamsOption(*cmd, args->pipeline);
     cmd->add_option("--same-part-threshold", args->metric.same_part_threshold,
                     "instances: a same part edge joins its ends at this probability (default 0.5)")
         ->check(CLI::Range(0.0, 1.0));

@@ -73,11 +73,20 @@ CLI::Option* AddPipelineOptions(CLI::App& command, PipelineOptions& options,
         .add_option("--working-level", options.working_level,
                     "pyramid level of the segmentation (default 2: 640x480 -> 160x120)")
         ->check(CLI::Range(0, 5));
+    AddParamsOption(command, options);
     return no_gnn;
 }
 
+void AddParamsOption(CLI::App& command, PipelineOptions& options) {
+    command.add_option("--params", options.params_file,
+                       "pipeline parameters as JSON (keys as in docs/PIPELINE.md; missing keys "
+                       "keep their defaults; --working-level wins)");
+}
+
 pipeline::PipelineParams MakePipelineParams(const PipelineOptions& options) {
-    pipeline::PipelineParams params;
+    pipeline::PipelineParams params = options.params_file.empty()
+                                          ? pipeline::PipelineParams{}
+                                          : pipeline::LoadPipelineParams(options.params_file);
     if (options.working_level >= 0) params.recon.pyramid.working_level = options.working_level;
     return params;
 }

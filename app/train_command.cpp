@@ -248,6 +248,7 @@ void RegisterTrainCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--network", args->network, "compact (256-d, 4 heads) or paper")
         ->check(CLI::IsMember({"compact", "paper"}));
     cmd->add_flag("--no-predicate-loss", args->no_predicate_loss, "train the class head only");
+    AddParamsOption(*cmd, args->pipeline);
     cmd->add_option("--working-level", args->pipeline.working_level,
                     "segmentation pyramid level used to extract the graphs")
         ->check(CLI::Range(0, 5));

@@ -17,7 +17,15 @@ struct PipelineParams {
 /// JSON text of `params` ({"recon": {...}, "graph": {...}}), keys as the member names.
 std::string PipelineParamsToJson(const PipelineParams& params, int indent = 2);
 /// Parses JSON text written by PipelineParamsToJson; missing keys keep their defaults. Throws
-/// InputError (file "params") on malformed JSON or values of the wrong type.
-PipelineParams PipelineParamsFromJson(const std::string& text);
+/// InputError (file `source`) on malformed JSON, an unknown key, a value of the wrong type or
+/// one outside its documented range (ValidatePipelineParams).
+PipelineParams PipelineParamsFromJson(const std::string& text,
+                                      const std::string& source = "params");
+/// Reads a parameter file (`sgfusion ... --params FILE`): PipelineParamsFromJson of its text,
+/// errors naming `path`.
+PipelineParams LoadPipelineParams(const std::string& path);
+/// Throws InputError (file `source`) naming the first parameter outside its range, e.g.
+/// "recon.segmentation.min_region_px must be at least 1, not 0".
+void ValidatePipelineParams(const PipelineParams& params, const std::string& source);
 
 }  // namespace sgf::pipeline

@@ -245,4 +245,35 @@ TEST(RunCliTest, BenchJsonHasEveryKey) {
     EXPECT_GT(j["frame_ms_thirds"][0].get<double>(), 0.0);
 }
 
+// --params FILE sets pipeline parameters by their JSON keys; a bad file is a one-line input
+// error naming it, before any output.
+TEST(RunCliTest, PipelineParamsComeFromAFileAndABadOneIsNamed) {
+    const fs::path dir = TempDir("params");
+    const auto bench_segments = [&](const std::string& extra) {
+        const fs::path json = dir / "bench.json";
+        const Result r = RunSgfusion("bench " + kSample + " --no-gnn --stride 5 --json " +
+                                     json.string() + extra);
+        EXPECT_EQ(r.status, 0) << r.out;
+        return nlohmann::json::parse(ReadFile(json))["segments"].get<int>();
+    };
+    const int defaults = bench_segments("");
+    const fs::path coarse = dir / "coarse.json";
+    std::ofstream(coarse) << R"({"recon": {"segmentation": {"min_region_px": 400}}})";
+    const int with_file = bench_segments(" --params " + coarse.string());
+    EXPECT_GT(defaults, 3);
+    EXPECT_LT(with_file, defaults);  // regions under 400 working pixels start no segment
+
+    const fs::path bad = dir / "bad.json";
+    std::ofstream(bad) << R"({"recon": {"segmentation": {"min_region_pixels": 400}}})";
+    const fs::path out = dir / "out";
+    const Result r = RunSgfusion("run " + kSample + " --out " + out.string() +
+                                 " --no-gnn --params " + bad.string());
+    EXPECT_EQ(r.status, 3) << r.out;
+    EXPECT_EQ(CountLines(r.out), 1) << r.out;
+    EXPECT_NE(r.out.find(bad.string() + ": unknown key recon.segmentation.min_region_pixels"),
+              std::string::npos)
+        << r.out;
+    EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace

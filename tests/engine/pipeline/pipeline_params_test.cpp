@@ -1,5 +1,9 @@
 #include "engine/pipeline/pipeline_params.h"
 
+#include <cstdio>
+#include <fstream>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
@@ -127,6 +131,59 @@ TEST(PipelineParamsTest, MissingKeysKeepDefaultsAndBadJsonThrows) {
               PipelineParamsToJson(PipelineParams{}));
     EXPECT_THROW(PipelineParamsFromJson("{not json"), InputError);
     EXPECT_THROW(PipelineParamsFromJson(R"({"graph": {"min_surfels": "many"}})"), InputError);
+}
+
+// The message of the InputError that parsing `text` throws ("" when it does not throw).
+std::string ErrorOf(const std::string& text) {
+    try {
+        PipelineParamsFromJson(text, "p.json");
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), "p.json");
+        return e.reason();
+    }
+    return "";
+}
+
+TEST(PipelineParamsTest, UnknownKeysAndOutOfRangeValuesAreNamed) {
+    EXPECT_EQ(ErrorOf(R"({"recon": {"segmentation": {"edge_fill_on_plan": true}}})"),
+              "unknown key recon.segmentation.edge_fill_on_plan");
+    EXPECT_EQ(ErrorOf(R"({"graf": {}})"), "unknown key graf");
+    EXPECT_EQ(ErrorOf("[1, 2]"), "not a JSON object");
+    EXPECT_EQ(ErrorOf(R"({"recon": {"segmentation": {"min_region_px": 0}}})"),
+              "recon.segmentation.min_region_px must be at least 1, not 0");
+    EXPECT_EQ(ErrorOf(R"({"recon": {"pyramid": {"working_level": 9}}})"),
+              "recon.pyramid.working_level must be in [0, 5], not 9");
+    EXPECT_EQ(ErrorOf(R"({"recon": {"fusion": {"assoc_depth_rel": 0}}})"),
+              "recon.fusion.assoc_depth_rel must be in (0, 1], not 0");
+    EXPECT_EQ(ErrorOf(R"({"recon": {"fusion": {"confidence_max": 1.5}}})"),
+              "recon.fusion.confidence_max must be greater than 2, not 1.5");
+    EXPECT_EQ(ErrorOf(R"({"graph": {"index_cell_m": -1}})"),
+              "graph.index_cell_m must be greater than 0, not -1");
+    EXPECT_EQ(ErrorOf(R"({"graph": {"sample_points": 100000000}})"),
+              "graph.sample_points must be in [1, 65536], not 100000000");
+    EXPECT_EQ(ErrorOf(R"({"recon": {"segmentation": {"edge_fill_on_plane": true}}})"), "");
+    // The values of every other test (all changed away from the defaults) are in range.
+    EXPECT_NO_THROW(ValidatePipelineParams(Changed(), "changed"));
+    EXPECT_NO_THROW(ValidatePipelineParams(PipelineParams{}, "defaults"));
+}
+
+TEST(PipelineParamsTest, LoadsAFileAndNamesItInErrors) {
+    const std::string dir = ::testing::TempDir();
+    const std::string good = dir + "/sgf-params-good.json";
+    std::ofstream(good) << R"({"recon": {"segmentation": {"edge_fill_on_plane": true}}})";
+    EXPECT_TRUE(LoadPipelineParams(good).recon.segmentation.edge_fill_on_plane);
+    const std::string bad = dir + "/sgf-params-bad.json";
+    std::ofstream(bad) << R"({"graph": {"min_surfels": 0}})";
+    try {
+        LoadPipelineParams(bad);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), bad);
+        EXPECT_EQ(e.reason(), "graph.min_surfels must be at least 1, not 0");
+    }
+    EXPECT_THROW(LoadPipelineParams(dir + "/sgf-params-missing.json"), InputError);
+    std::remove(good.c_str());
+    std::remove(bad.c_str());
 }
 
 }  // namespace
