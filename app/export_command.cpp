@@ -33,7 +33,8 @@ int RunExport(const ExportArgs& args, const CLI::App& cmd) {
         if (b.out.empty()) throw UsageError("--list needs --out DIR");
         return RunExportBatch(b);
     }
-    for (const char* batch_only : {"--shard", "--jobs", "--model", "--no-gnn", "--working-level"}) {
+    for (const char* batch_only :
+         {"--shard", "--jobs", "--model", "--no-gnn", "--working-level", "--params"}) {
         if (cmd.count(batch_only) > 0) {
             throw UsageError(std::string(batch_only) + " is for --list batches");
         }
