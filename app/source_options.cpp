@@ -79,8 +79,8 @@ CLI::Option* AddPipelineOptions(CLI::App& command, PipelineOptions& options,
 
 void AddParamsOption(CLI::App& command, PipelineOptions& options) {
     command.add_option("--params", options.params_file,
-                       "pipeline parameters as JSON (keys as in docs/PIPELINE.md; missing keys "
-                       "keep their defaults; --working-level wins)");
+                       "pipeline parameters as JSON (keys as in graph.json's params, "
+                       "docs/PIPELINE.md; missing keys keep their defaults)");
 }
 
 pipeline::PipelineParams MakePipelineParams(const PipelineOptions& options) {
