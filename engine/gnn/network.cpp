@@ -2,6 +2,10 @@
 // layers with the four attentions, heads), model files, inference and training. One translation
 // unit on purpose: LibTorch headers stay in this .cpp file and nothing else in the project
 // compiles them. The public interfaces are model.h and trainer.h (no LibTorch types).
+// Measured 2026-12-19 on the 2-core machine (GCC 12, -O3): <torch/torch.h> alone costs 11.6 s
+// and 1.1 GB per translation unit, this whole file 23.8 s. Splitting it along its sections
+// (modules, Model, training) would compile those headers three times and need the module
+// declarations in a header shared by the parts, which ARCHITECTURE.md rules out.
 #include "engine/gnn/model.h"
 #include "engine/gnn/trainer.h"
 
