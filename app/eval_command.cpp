@@ -2,8 +2,9 @@
 // panoptic metrics of the network on generated scenes, in the paper's modes: "full" (one
 // prediction on each final map), "incremental" (the online runner, inline for a reproducible
 // score, with fusion, scored on the final graph), "incremental_no_fusion" (latest prediction
-// only) and "incremental_no_same_part" (the incremental run with every segment its own
-// instance: the panoptic ablation); `--segments`: segmentation quality of the surfel segments.
+// only), "incremental_no_same_part" (the incremental run with every segment its own
+// instance: the panoptic ablation) and "oracle" (ground-truth classes and `same part` on the
+// final segments: what the segmentation allows); `--segments`: segmentation quality of segments.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -129,7 +130,7 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
         scores->counts[mode].Add(c);
         entry[mode] = nlohmann::json::parse(eval::GraphMetricsJson(eval::Finish(c)));
     };
-    if (want("full")) {
+    if (want("full") || want("oracle")) {
         pipeline::ExtractParams extract;
         extract.fractions = {1.0};
         const auto graphs =
@@ -137,7 +138,13 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
         const graph::GraphSample final_graph =
             args.edge_keep < 1.0 ? graph::SubsampleEdges(graphs.back(), args.edge_keep, 17)
                                  : graphs.back();
-        add("full", eval::ScoreGraph(final_graph, model.Predict(final_graph), args.metric));
+        if (want("full")) {
+            add("full", eval::ScoreGraph(final_graph, model.Predict(final_graph), args.metric));
+        }
+        if (want("oracle")) {
+            add("oracle",
+                eval::ScoreGraph(final_graph, eval::OraclePrediction(final_graph), args.metric));
+        }
     }
     for (const bool fusion : {true, false}) {
         const std::string mode = fusion ? "incremental" : "incremental_no_fusion";
@@ -258,10 +265,11 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
         ->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--modes", args->modes,
                     "modes to score: full incremental incremental_no_fusion "
-                    "incremental_no_same_part (default: the first three)")
+                    "incremental_no_same_part oracle (default: the first three; oracle: ground-"
+                    "truth classes and same part on the final segments, the segmentation's bound)")
         ->delimiter(',')
-        ->check(CLI::IsMember(
-            {"full", "incremental", "incremental_no_fusion", "incremental_no_same_part"}));
+        ->check(CLI::IsMember({"full", "incremental", "incremental_no_fusion",
+                               "incremental_no_same_part", "oracle"}));
     cmd->add_option("--cache", args->cache, "graph cache folder (default DATA/graph-cache)");
     AddFusionOptions(*cmd, args->fusion);
     cmd->add_option("--confusion", args->confusion, "confusion-matrix PNG (default beside --json)");

@@ -49,6 +49,9 @@ fi
 "$SGF" eval --data "$DATA/test" --model assets/models/sgfusion --json "$MODELS/eval-fat.json"
 "$SGF" eval --data "$DATA/test" --model assets/models/sgfusion --edge-keep 0.5 \
     --json "$MODELS/eval-fat-half.json"
+# What a perfect network would reach on the same segments (the oracle; "full" again beside it).
+"$SGF" eval --data "$DATA/test" --model assets/models/sgfusion --modes full,oracle \
+    --json "$MODELS/eval-oracle.json"
 
 # Attention ablation (same data, seed and epochs), all edges and 50% of edges.
 EPOCHS=${EPOCHS:-12}

@@ -215,6 +215,50 @@ GraphMetrics Finish(const GraphMetricCounts& c) {
     return m;
 }
 
+gnn::Prediction OraclePrediction(const GraphSample& s) {
+    SGF_ASSERT(s.labelled());
+    constexpr int K = io::kNumClasses, P = io::kNumPredicates;
+    std::unordered_map<std::int64_t, std::size_t> node_of;
+    for (std::size_t i = 0; i < s.nodes(); ++i) node_of[s.node_ids[i].value()] = i;
+    // Surfels per (node, GT instance); the majority instance of every node.
+    std::vector<std::map<std::uint32_t, std::int64_t>> votes(s.nodes());
+    for (std::size_t i = 0; i < s.surfel_segment.size(); ++i) {
+        const auto it = node_of.find(s.surfel_segment[i]);
+        if (it != node_of.end() && s.surfel_instance[i] != 0)
+            ++votes[it->second][s.surfel_instance[i]];
+    }
+    std::vector<std::uint32_t> majority(s.nodes(), 0);
+    for (std::size_t i = 0; i < s.nodes(); ++i) {
+        std::int64_t best = 0;
+        for (const auto& [inst, n] : votes[i]) {
+            if (n > best) best = n, majority[i] = inst;  // ascending ids: ties keep the lower
+        }
+    }
+    gnn::Prediction p;
+    p.nodes = s.nodes();
+    p.edges = s.edges();
+    p.class_probs.assign(s.nodes() * K, 0.0f);
+    for (std::size_t i = 0; i < s.nodes(); ++i) {
+        int cls = io::kWallClass;
+        if (majority[i] != 0 && majority[i] < s.instance_class.size()) {
+            cls = s.instance_class[majority[i]];
+        }
+        p.class_probs[i * K + static_cast<std::size_t>(cls)] = 1.0f;
+    }
+    p.predicate_probs.assign(s.edges() * P, 0.0f);
+    for (std::size_t e = 0; e < s.edges(); ++e) {
+        const std::uint8_t* row = &s.edge_predicates[e * P];
+        float* out = &p.predicate_probs[e * P];
+        if (row[0] != graph::kEdgeIgnored) {
+            for (int k = 0; k < P; ++k) out[k] = row[k] ? 1.0f : 0.0f;
+        }
+        const std::uint32_t a = majority[static_cast<std::size_t>(s.edge_from[e])];
+        const std::uint32_t b = majority[static_cast<std::size_t>(s.edge_to[e])];
+        out[io::kSamePart] = (a != 0 && a == b) ? 1.0f : 0.0f;
+    }
+    return p;
+}
+
 std::string GraphMetricsJson(const GraphMetrics& m) {
     nlohmann::json seg = nlohmann::json::object(), surf = nlohmann::json::object();
     nlohmann::json panoptic = nlohmann::json::object();

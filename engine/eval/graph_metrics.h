@@ -63,6 +63,13 @@ GraphMetricCounts ScoreGraph(const graph::GraphSample& sample, const gnn::Predic
 
 GraphMetrics Finish(const GraphMetricCounts& counts);
 
+/// The prediction a perfect network would make on `sample`'s segments (eval mode "oracle"):
+/// each node gets, with probability 1, the class of the ground-truth instance that holds most of
+/// its surfels (wall when it has none); each edge gets its ground-truth predicates where they are
+/// known and `same part` exactly when both ends have the same majority instance. Scoring it
+/// bounds what better classes and `same part` could reach with these segments.
+gnn::Prediction OraclePrediction(const graph::GraphSample& sample);
+
 /// JSON object with the keys of the issue (object_r1 ... rq, plus per-class IoUs).
 std::string GraphMetricsJson(const GraphMetrics& m);
 

@@ -168,12 +168,22 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     const fs::path alone_json = dir / "alone.json";
     const Result alone =
         RunSgfusion("eval --data " + (dir / "data").string() +
-                    " --modes full --same-part-threshold 1 --json " + alone_json.string());
+                    " --modes full,oracle --same-part-threshold 1 --json " + alone_json.string());
     ASSERT_EQ(alone.status, 0) << alone.out;
     const nlohmann::json alone_all = ReadJson(alone_json);
     const nlohmann::json& a = alone_all.at("modes").at("full");
     EXPECT_EQ(a.at("object_r1"), full.at("object_r1"));
     EXPECT_LT(a.at("pq").get<double>(), full.at("pq").get<double>() - 5.0) << alone.out;
+    // The oracle (ground-truth classes, same part at probability 1) on the same segments:
+    // perfect recalls, and its instances beat every segment alone (measured PQ 76.0; the
+    // network 68.3, every segment alone 46.0).
+    const nlohmann::json& o = alone_all.at("modes").at("oracle");
+    EXPECT_DOUBLE_EQ(o.at("object_r1").get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(o.at("predicate_r1").get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(o.at("relationship_r1").get<double>(), 1.0);
+    EXPECT_GT(o.at("pq").get<double>(), a.at("pq").get<double>() + 5.0) << alone.out;
+    EXPECT_NE(alone.out.find("mode oracle"), std::string::npos) << alone.out;
+    RecordProperty("oracle_pq", std::to_string(o.at("pq").get<double>()));
     fs::remove_all(dir);
 }
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "engine/eval/graph_labels.h"
@@ -112,6 +114,48 @@ TEST(GraphMetricsTest, CountsAccumulateOverScenes) {
     all.Add(ScoreGraph(g, Perfect(g, 0.9f)));
     EXPECT_EQ(Finish(all).scenes, 2);
     EXPECT_EQ(Finish(all).nodes, 6);
+}
+
+// The oracle knows the ground truth of every segment, so on clean segments it scores full marks.
+TEST(GraphMetricsTest, OracleScoresFullOnCleanSegments) {
+    const graph::GraphSample g = Scene();
+    const GraphMetrics m = Finish(ScoreGraph(g, OraclePrediction(g)));
+    EXPECT_DOUBLE_EQ(m.object_r1, 1.0);
+    EXPECT_DOUBLE_EQ(m.predicate_r1, 1.0);
+    EXPECT_DOUBLE_EQ(m.pq, 100.0);
+}
+
+// A segment that also holds most of a second chair: the rule leaves it unlabelled, the oracle
+// still gives it its majority instance's class and joins it by same part, and the second chair
+// stays unmatched, which no prediction on these segments can change.
+TEST(GraphMetricsTest, OracleIsBoundedByUnderSegmentation) {
+    graph::GraphSample g = Scene();
+    g.node_class[1] = graph::kUnknownClass;
+    g.node_instance[1] = 0;
+    for (std::size_t e = 0; e < g.edges(); ++e) {
+        if (g.edge_from[e] == 1 || g.edge_to[e] == 1) {
+            std::fill_n(&g.edge_predicates[e * io::kNumPredicates], io::kNumPredicates, 0);
+            g.edge_predicates[e * io::kNumPredicates] = graph::kEdgeIgnored;
+        }
+    }
+    for (int k = 0; k < 8; ++k) {  // 8 surfels of chair 3 inside segment 1 (10 of chair 1)
+        g.surfel_segment.push_back(static_cast<std::int32_t>(g.node_ids[1].value()));
+        g.surfel_instance.push_back(3);
+    }
+    g.instance_class = {0, 4, io::kFloorClass, 4};
+    const gnn::Prediction p = OraclePrediction(g);
+    EXPECT_EQ(p.ArgmaxClass(1), 4);
+    for (std::size_t e = 0; e < g.edges(); ++e) {
+        const bool chair_pair = g.edge_from[e] < 2 && g.edge_to[e] < 2;
+        EXPECT_FLOAT_EQ(p.PredicateRow(e)[io::kSamePart], chair_pair ? 1.0f : 0.0f) << e;
+    }
+    const GraphMetrics m = Finish(ScoreGraph(g, p));
+    const std::size_t chair = 4;
+    EXPECT_EQ(m.class_pq_tp[chair], 1);  // chair 1: IoU 20 / 28
+    EXPECT_EQ(m.class_pq_fn[chair], 1);  // chair 3
+    EXPECT_EQ(m.class_pq_fp[chair], 0);
+    EXPECT_NEAR(m.class_pq[chair], 100.0 * (20.0 / 28.0) / 1.5, 1e-9);
+    EXPECT_NEAR(m.pq, 0.5 * (100.0 + 100.0 * (20.0 / 28.0) / 1.5), 1e-9);
 }
 
 TEST(GraphLabelsTest, PaperMatchingRule) {
