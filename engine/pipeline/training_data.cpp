@@ -13,6 +13,7 @@
 #include "engine/eval/graph_labels.h"
 #include "engine/eval/gt_scene.h"
 #include "engine/io/frame_source.h"
+#include "engine/io/image_io.h"
 #include "engine/pipeline/pipeline.h"
 
 namespace sgf::pipeline {
@@ -22,10 +23,11 @@ namespace fs = std::filesystem;
 
 constexpr int kExtractVersion = 2;  // bump when extraction or labelling changes
 
-std::string CacheKey(const PipelineParams& params, const ExtractParams& extract) {
+std::string CacheKey(const PipelineParams& params, const ExtractParams& extract,
+                     const std::string& scene_json) {
     std::ostringstream s;
     s << kExtractVersion << PipelineParamsToJson(params, -1) << extract.points_per_node << ':'
-      << extract.seed << ':' << extract.assign_distance_m;
+      << extract.seed << ':' << extract.assign_distance_m << ':' << Fnv1a64(scene_json);
     for (double f : extract.fractions) s << ':' << f;
     std::ostringstream hex;
     hex << std::hex << Fnv1a64(s.str());
@@ -86,14 +88,20 @@ std::vector<graph::GraphSample> ExtractTrainingGraphs(const std::string& scene_d
     return out;
 }
 
+std::string TrainingGraphCacheFile(const std::string& scene_dir, const std::string& cache_dir,
+                                   const PipelineParams& params, const ExtractParams& extract) {
+    const std::string name = fs::path(scene_dir).filename().string();
+    const std::string scene_json = io::ReadTextFile((fs::path(scene_dir) / "scene.json").string());
+    return (fs::path(cache_dir) / (name + "-" + CacheKey(params, extract, scene_json) + ".graphs"))
+        .string();
+}
+
 std::vector<graph::GraphSample> LoadOrExtractTrainingGraphs(const std::string& scene_dir,
                                                             const std::string& cache_dir,
                                                             const PipelineParams& params,
                                                             const ExtractParams& extract,
                                                             bool* from_cache) {
-    const std::string name = fs::path(scene_dir).filename().string();
-    const fs::path file =
-        fs::path(cache_dir) / (name + "-" + CacheKey(params, extract) + ".graphs");
+    const fs::path file = TrainingGraphCacheFile(scene_dir, cache_dir, params, extract);
     if (fs::exists(file)) {
         if (from_cache) *from_cache = true;
         return graph::ReadGraphSamples(file.string());

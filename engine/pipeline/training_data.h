@@ -37,8 +37,15 @@ std::vector<graph::GraphSample> ExtractTrainingGraphs(const std::string& scene_d
                                                       const PipelineParams& params,
                                                       const ExtractParams& extract);
 
-/// ExtractTrainingGraphs through a cache: `cache_dir`/<scene>-<key>.graphs, where the key hashes
-/// the parameters, so changed parameters re-extract and unchanged ones load.
+/// The cache file of `scene_dir`'s graphs: `cache_dir`/<scene>-<key>.graphs, where the key
+/// hashes the parameters, the extraction settings and the scene's scene.json (generator version,
+/// seeds), so changed parameters re-extract, unchanged ones load, and scenes of two datasets that
+/// share a folder name and a cache never take each other's graphs. Throws InputError when
+/// scene.json cannot be read.
+std::string TrainingGraphCacheFile(const std::string& scene_dir, const std::string& cache_dir,
+                                   const PipelineParams& params, const ExtractParams& extract);
+
+/// ExtractTrainingGraphs through the cache file above.
 std::vector<graph::GraphSample> LoadOrExtractTrainingGraphs(const std::string& scene_dir,
                                                             const std::string& cache_dir,
                                                             const PipelineParams& params,
