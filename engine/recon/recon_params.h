@@ -79,7 +79,7 @@ struct PropagationParams {
     int new_segment_px_min = 50;         ///< a region without a label of its own starts a new
                                          ///< segment only with this many working pixels (else its
                                          ///< surfels stay unlabelled for now), >= 1
-    int split_region_px_min = 200;       ///< a region of at least this many working pixels
+    int split_region_px_min = 120;       ///< a region of at least this many working pixels
                                          ///< whose label is taken by a region with more overlap
                                          ///< starts a new segment; smaller ones share it, >= 1
     float label_confidence_max = 10.0f;  ///< label confidence stops growing here, >= 1

@@ -75,8 +75,8 @@ TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
     EXPECT_EQ(meta.at("training").at("train_scenes"), 2);
     EXPECT_NE(meta.at("training").at("command_line").get<std::string>().find("train --data"),
               std::string::npos);
-    // Chance over 20 classes is 0.05. Measured when written: object R@1 0.278, predicate R@1
-    // 0.367 (deterministic: one thread, fixed seeds).
+    // Chance over 20 classes is 0.05. Measured: object R@1 0.293, predicate R@1 0.322 (0.278 /
+    // 0.367 with split_region_px_min 200; deterministic: one thread, fixed seeds).
     const double object_r1 = meta.at("validation").at("object_r1").get<double>();
     const double predicate_r1 = meta.at("validation").at("predicate_r1").get<double>();
     RecordProperty("object_r1", std::to_string(object_r1));
@@ -92,7 +92,10 @@ TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
     ASSERT_EQ(again.status, 0) << again.out;
     EXPECT_NE(again.out.find("train: 2 scenes (2 from the cache)"), std::string::npos) << again.out;
 
-    // --init continues from the trained weights: its first epoch starts where the first run ended.
+    // --init continues from the weights of the best validation epoch (here an early one: on
+    // two scenes the tiny network overfits and validation falls later): its first epoch goes
+    // on from that epoch's training loss (measured 0.993 after 1.022 at epoch 4; a fresh start
+    // gives 1.051).
     const Result resumed =
         RunSgfusion("train --data " + (dir / "train").string() + " --val " +
                     (dir / "val").string() + " --out " + (dir / "models" / "resumed").string() +
@@ -100,7 +103,12 @@ TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
     ASSERT_EQ(resumed.status, 0) << resumed.out;
     const auto resumed_csv = ReadCsv((dir / "models" / "resumed").string() + ".train.csv");
     ASSERT_EQ(resumed_csv.size(), 2u);
-    EXPECT_LT(std::stod(resumed_csv[1][2]), 0.8 * first) << resumed.out;
+    const int best_epoch = meta.at("training").at("best_epoch").get<int>();
+    ASSERT_GE(best_epoch, 1);
+    ASSERT_LT(static_cast<std::size_t>(best_epoch), csv.size());
+    const double best_loss = std::stod(csv[static_cast<std::size_t>(best_epoch)][2]);
+    EXPECT_LT(std::stod(resumed_csv[1][2]), best_loss) << resumed.out;
+    EXPECT_LT(std::stod(resumed_csv[1][2]), first) << resumed.out;
     EXPECT_EQ(ReadJson((dir / "models" / "resumed").string() + ".json").at("training").at("init"),
               meta.at("id"));
     fs::remove_all(dir);
