@@ -115,10 +115,11 @@ TEST(GnnCliTest, TrainsATinyModelWhoseLossFalls) {
 }
 
 // Bounds for the shipped model on this set, below the figures measured for it
-// (sgf-compact-fat-s5-12224): full mode object R@1 1.000, predicate R@1 1.000, relationship
-// R@1 1.000, surfel mIoU 0.685, PQ 68.3; and, for predicates, above those of the models shipped
-// before it (sgf-compact-fat-s4-7704: 1.000 / 0.952 / 0.952, PQ 68.3; sgf-compact-fat-s2-2744:
-// 0.750 / 0.841 / 0.651, PQ 43.9).
+// (sgf-compact-fat-s8-16320): full mode object R@1 0.939, predicate R@1 1.000, relationship
+// R@1 0.912, surfel mIoU 0.674, PQ 65.4; and, for predicates, above those of the models shipped
+// before it (measured on the segments of their time: sgf-compact-fat-s5-12224 1.000 / 1.000 /
+// 1.000, PQ 68.3; sgf-compact-fat-s4-7704: 1.000 / 0.952 / 0.952, PQ 68.3;
+// sgf-compact-fat-s2-2744: 0.750 / 0.841 / 0.651, PQ 43.9).
 constexpr double kMinObjectR1 = 0.85;
 constexpr double kMinPredicateR1 = 0.96;
 constexpr double kMinMiou = 0.6;
@@ -148,8 +149,8 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     EXPECT_GE(full.at("object_r1").get<double>(), kMinObjectR1) << eval.out;
     EXPECT_GE(full.at("predicate_r1").get<double>(), kMinPredicateR1) << eval.out;
     EXPECT_GE(full.at("miou").get<double>(), kMinMiou) << eval.out;
-    // The online modes (measured: incremental 1.000 / 0.984 / surfel mIoU 0.685, PQ 67.0;
-    // without fusion 1.000 / 1.000 / 0.685, PQ 67.0), scored on the same kind of final graph.
+    // The online modes (measured: incremental 1.000 / 0.985 / surfel mIoU 0.698, PQ 68.0;
+    // without fusion 1.000 / 1.000 / 0.698, PQ 68.0), scored on the same kind of final graph.
     for (const char* mode : {"incremental", "incremental_no_fusion"}) {
         const nlohmann::json& m = j.at("modes").at(mode);
         EXPECT_EQ(m.at("scenes"), 2) << mode;
@@ -172,7 +173,7 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     EXPECT_EQ(full.at("panoptic_class").at("floor").at("tp"), 2);
     // No same part edge can reach probability 1: every segment is its own instance, objects
     // made of several segments no longer match (the graphs come from the cache; measured PQ
-    // 46.0 against 68.3).
+    // 44.8 against 65.4).
     const fs::path alone_json = dir / "alone.json";
     const Result alone =
         RunSgfusion("eval --data " + (dir / "data").string() +
@@ -183,8 +184,8 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     EXPECT_EQ(a.at("object_r1"), full.at("object_r1"));
     EXPECT_LT(a.at("pq").get<double>(), full.at("pq").get<double>() - 5.0) << alone.out;
     // The oracle (ground-truth classes, same part at probability 1) on the same segments:
-    // perfect recalls, and its instances beat every segment alone (measured PQ 76.0; the
-    // network 68.3, every segment alone 46.0).
+    // perfect recalls, and its instances beat every segment alone (measured PQ 75.7; the
+    // network 65.4, every segment alone 44.8).
     const nlohmann::json& o = alone_all.at("modes").at("oracle");
     EXPECT_DOUBLE_EQ(o.at("object_r1").get<double>(), 1.0);
     EXPECT_DOUBLE_EQ(o.at("predicate_r1").get<double>(), 1.0);
