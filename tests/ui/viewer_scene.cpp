@@ -1,6 +1,8 @@
 #include "tests/ui/viewer_scene.h"
 
 #include <filesystem>
+#include <string>
+#include <system_error>
 
 #include <gtest/gtest.h>
 
@@ -15,10 +17,24 @@
 
 namespace sgf::testing {
 
+namespace {
+
+// The scene is generated once per build of this test program and then shared by its processes:
+// the folder name carries the program's modification time, so a scene written by another build
+// (an older or patched generator) is never taken for this one's.
+std::string BuildStamp() {
+    std::error_code ec;
+    const auto t = std::filesystem::last_write_time("/proc/self/exe", ec);
+    if (ec) return "unknown";
+    return std::to_string(static_cast<unsigned long long>(t.time_since_epoch().count()));
+}
+
+}  // namespace
+
 const std::string& ViewerTestScenePath() {
     static const std::string path = [] {
-        const std::filesystem::path dir =
-            std::filesystem::path(::testing::TempDir()) / "sgf-viewer-scene" / "scene_0000";
+        const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                          ("sgf-viewer-scene-" + BuildStamp()) / "scene_0000";
         if (!synth::IsFinishedScene(dir.string())) {
             std::filesystem::remove_all(dir);
             std::filesystem::create_directories(dir.parent_path());

@@ -1,7 +1,8 @@
 #pragma once
 // The fixed generated scene of the viewer's GL tests: `synth` seed 3, scene 0, 60 frames at
 // 320x240, run through the pipeline and the shipped network at its last frame. Generated once
-// per test program into the test temporary folder.
+// per build of the test program into the test temporary folder (a folder named after the
+// program's modification time, so no other build's scene is reused).
 
 #include <memory>
 #include <string>
