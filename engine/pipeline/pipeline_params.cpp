@@ -28,7 +28,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(FusionParams, index_map_scale, a
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PropagationParams, overlap_ratio_min,
                                                 overlap_px_min, merge_ratio_min, merge_confidence,
                                                 merge_label_share_min, new_segment_px_min,
-                                                split_region_px_min, label_confidence_max)
+                                                split_region_px_min, label_confidence_max,
+                                                fragment_surfels_max, fragment_age_frames,
+                                                fragment_check_frames)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ReconParams, pyramid, segmentation, fusion,
                                                 propagation, threshold_reference_px)
 }  // namespace sgf::recon
@@ -140,6 +142,9 @@ void ValidatePipelineParams(const PipelineParams& p, const std::string& source) 
     c.AtLeast("recon.propagation.new_segment_px_min", pr.new_segment_px_min, 1);
     c.AtLeast("recon.propagation.split_region_px_min", pr.split_region_px_min, 1);
     c.AtLeast("recon.propagation.label_confidence_max", pr.label_confidence_max, 1.0f);
+    c.AtLeast("recon.propagation.fragment_surfels_max", pr.fragment_surfels_max, 0);
+    c.AtLeast("recon.propagation.fragment_age_frames", pr.fragment_age_frames, 1);
+    c.AtLeast("recon.propagation.fragment_check_frames", pr.fragment_check_frames, 1);
     c.AtLeast("recon.threshold_reference_px", p.recon.threshold_reference_px, 0);
     const graph::GraphParams& g = p.graph;
     c.AtLeast("graph.neighbour_inflation_m", g.neighbour_inflation_m, 0.0f);

@@ -30,6 +30,9 @@ ReconParams ScaledForWorkingArea(const ReconParams& params, long long working_px
     out.propagation.overlap_px_min = scaled(params.propagation.overlap_px_min);
     out.propagation.new_segment_px_min = scaled(params.propagation.new_segment_px_min);
     out.propagation.split_region_px_min = scaled(params.propagation.split_region_px_min);
+    if (params.propagation.fragment_surfels_max > 0) {
+        out.propagation.fragment_surfels_max = scaled(params.propagation.fragment_surfels_max);
+    }
     return out;
 }
 

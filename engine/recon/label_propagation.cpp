@@ -122,6 +122,10 @@ void LabelPropagator::ChooseLabels(int region_count, SurfelMap* map,
             parent_.resize(static_cast<std::size_t>(label) + 1);
             parent_[static_cast<std::size_t>(label)] = label;
             created_.push_back(label);
+            if (born_.size() <= static_cast<std::size_t>(label)) {
+                born_.resize(static_cast<std::size_t>(label) + 1, 0);
+            }
+            born_[static_cast<std::size_t>(label)] = frame_;
             chosen = label;
             continue;
         }
@@ -194,6 +198,39 @@ void LabelPropagator::Merge(const std::vector<std::pair<int, int>>& votes, Surfe
     std::vector<std::int32_t> root(parent_.size());
     for (std::size_t l = 0; l < root.size(); ++l) root[l] = Root(static_cast<std::int32_t>(l));
     map->RemapLabels(root);
+}
+
+// Segments that stay a few stable surfels long after they were created are fragments: a
+// region that split off for a frame or two and took a few surfels along, or a sliver between
+// two objects. Their surfels become unlabelled (a region big enough to start a segment may
+// label them again). fragment_surfels_max stays below new_segment_px_min, so a segment that a
+// region keeps labelling grows past it and is never dropped and started again.
+void LabelPropagator::DropFragments(SurfelMap* map, PropagationStats* stats) {
+    const std::size_t labels = static_cast<std::size_t>(map->MaxSegmentId().value()) + 1;
+    const auto& label_of = map->raw_labels();
+    const auto& stable_flag = map->stable_flags();
+    std::vector<int> stable(labels, 0);
+    for (std::size_t i = 0; i < label_of.size(); ++i) {
+        stable[static_cast<std::size_t>(label_of[i])] += stable_flag[i];
+    }
+    std::vector<std::uint8_t> drop(labels, 0);
+    bool any = false;
+    for (std::size_t l = 1; l < labels; ++l) {
+        const auto label = static_cast<std::int32_t>(l);
+        if (stable[l] > params_.fragment_surfels_max || Root(label) != label ||
+            map->SegmentSurfelCount(SegmentId(label)) == 0) {
+            continue;
+        }
+        const std::int32_t born = l < born_.size() ? born_[l] : 0;
+        if (frame_ - born < params_.fragment_age_frames) continue;
+        drop[l] = 1;
+        ++stats->fragments_dropped;
+        any = true;
+    }
+    if (!any) return;
+    for (std::size_t i = 0; i < label_of.size(); ++i) {
+        if (drop[static_cast<std::size_t>(label_of[i])]) map->SetLabel(i, SegmentId(0), 0.0f);
+    }
 }
 
 int LabelPropagator::LabelPixels(std::int32_t label) const {
@@ -308,6 +345,10 @@ PropagationStats LabelPropagator::Process(const Image<int>& regions, int region_
         *segment_ids = Image<int>(regions.width(), regions.height());
     }
     PropagationStats stats;
+    if (params_.fragment_surfels_max > 0 &&
+        frame % std::max(1, params_.fragment_check_frames) == 0) {
+        DropFragments(map, &stats);
+    }
     CountOverlaps(regions, region_count, pixels, *map);
     region_label_.assign(static_cast<std::size_t>(region_count) + 1, 0);
     has_candidates_.assign(static_cast<std::size_t>(region_count) + 1, 0);

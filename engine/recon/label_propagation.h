@@ -18,8 +18,9 @@ namespace sgf::recon {
 
 /// What one frame's propagation did.
 struct PropagationStats {
-    int new_segments = 0;  ///< regions that started a segment
-    int merges = 0;        ///< segment pairs merged
+    int new_segments = 0;       ///< regions that started a segment
+    int merges = 0;             ///< segment pairs merged
+    int fragments_dropped = 0;  ///< fragments whose surfels became unlabelled
 };
 
 /// Keeps the merge votes and the disjoint set across frames. Owns its buffers.
@@ -47,6 +48,7 @@ private:
     bool Qualifies(int region, const Overlap& o) const;
     void Merge(const std::vector<std::pair<int, int>>& pairs, SurfelMap* map,
                std::vector<SegmentEvent>* events, PropagationStats* stats);
+    void DropFragments(SurfelMap* map, PropagationStats* stats);
     void AssignSurfels(const Image<int>& regions, const PixelSurfels& pixels, SurfelMap* map,
                        Image<int>* segment_ids);
     void SpreadLocalLabels(const Image<int>& regions, const PixelSurfels& pixels,
@@ -73,6 +75,7 @@ private:
     std::vector<std::int32_t> touched_stamp_;             ///< per label: last frame it changed + 1
     std::vector<std::int32_t> touched_;                   ///< labels changed in this frame
     std::vector<std::int32_t> created_;                   ///< labels created in this frame
+    std::vector<std::int32_t> born_;                      ///< per label: frame it was created
     std::int32_t frame_ = 0;
 };
 

@@ -83,6 +83,12 @@ struct PropagationParams {
                                          ///< whose label is taken by a region with more overlap
                                          ///< starts a new segment; smaller ones share it, >= 1
     float label_confidence_max = 10.0f;  ///< label confidence stops growing here, >= 1
+    /// Fragments: a segment with at most this many stable surfels fragment_age_frames after
+    /// it was created loses its label (its surfels become unlabelled; the segment is removed).
+    /// Keep it below new_segment_px_min. 0 = keep every segment, >= 0
+    int fragment_surfels_max = 30;
+    int fragment_age_frames = 30;    ///< frames since the segment was created, >= 1
+    int fragment_check_frames = 10;  ///< look for fragments every this many frames, >= 1
 };
 
 /// All parameters of InSeg.
@@ -92,7 +98,8 @@ struct ReconParams {
     FusionParams fusion;
     PropagationParams propagation;
     /// The pixel-count thresholds above (min_region_px, overlap_px_min, new_segment_px_min,
-    /// split_region_px_min) are tuned for a working image of this many pixels (160x120) and are
+    /// split_region_px_min) and fragment_surfels_max (surfels grow with the working area too)
+    /// are tuned for a working image of this many pixels (160x120) and are
     /// scaled by the actual working area, so other levels keep the same thresholds in surface
     /// terms; 0 = use them as given.
     int threshold_reference_px = 160 * 120;

@@ -316,6 +316,76 @@ TEST(InSegTest, TwoPartsOfOneSurfaceMerge) {
     }
 }
 
+// The box is seen in frames 0 and 1 only (its surfels become stable), then the camera looks at
+// the far wall. With fragment_surfels_max above the box faces' stable surfels (a few hundred at
+// 160x120) and below the floor's and walls', the box segments are fragments: at the first check
+// at least fragment_age_frames after their creation they are removed and their surfels become
+// unlabelled, while the floor and walls keep theirs. With the rule off (0) they stay.
+TEST(InSegTest, SegmentsThatStaySmallAreDroppedAsFragments) {
+    const Pose away = LookAt({2.5, 3.5, 1.6}, {0.0, 3.5, 1.2});
+    const auto box_labels = [](const InSeg& inseg) {
+        std::map<std::int64_t, int> labels;  // box segment -> its stable surfels on the box
+        const auto& p = inseg.map().positions();
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const Eigen::Vector3f& x = p[i];
+            const bool on_box = x.x() > 1.0f - 0.02f && x.x() < 1.6f + 0.02f &&
+                                x.y() > 1.0f - 0.02f && x.y() < 1.6f + 0.02f && x.z() > 0.03f &&
+                                x.z() < 0.52f;
+            if (on_box && inseg.map().stable(i)) ++labels[inseg.map().label(i).value()];
+        }
+        // Segments mostly elsewhere (the floor's edge at the box) are not the box's.
+        for (auto it = labels.begin(); it != labels.end();) {
+            const int all = inseg.map().SegmentSurfelCount(SegmentId(it->first));
+            it = it->first != 0 && 2 * it->second < all ? labels.erase(it) : std::next(it);
+        }
+        return labels;
+    };
+    for (int max_surfels : {0, 1500}) {
+        ReconParams params;
+        params.propagation.fragment_surfels_max = max_surfels;
+        params.threshold_reference_px = 0;  // thresholds as given
+        InSeg inseg(params);
+        inseg.ProcessFrame(Render(RoomCorner(), kView0, 0));
+        inseg.ProcessFrame(Render(RoomCorner(), kView0, 1));
+        std::map<std::int64_t, int> before = box_labels(inseg);
+        const int unlabelled_before = before.count(0) ? before.at(0) : 0;
+        before.erase(0);  // boundary slivers no region labelled
+        ASSERT_FALSE(before.empty());
+        const std::size_t segments_before = inseg.map().SegmentCount();
+        int removed = 0, removed_at = -1;
+        const RgbdFrame far_wall = Render(RoomCorner(), away, 2);
+        for (int f = 2; f <= 40; ++f) {
+            RgbdFrame frame = far_wall;
+            frame.index = FrameIndex(f);
+            inseg.ProcessFrame(frame);
+            const int n = CountEvents(inseg, SegmentEvent::Type::kRemoved);
+            if (n > 0 && removed_at < 0) removed_at = f;
+            removed += n;
+        }
+        std::map<std::int64_t, int> after = box_labels(inseg);
+        if (max_surfels == 0) {
+            after.erase(0);
+            EXPECT_EQ(after, before) << "with the rule off the box keeps its segments";
+            EXPECT_EQ(removed, 0);
+            continue;
+        }
+        // Created at frame 0, checked every 10 frames: dropped at frame 30.
+        EXPECT_EQ(removed_at, 30);
+        EXPECT_GE(removed, static_cast<int>(before.size()));
+        ASSERT_EQ(after.size(), 1u);
+        EXPECT_EQ(after.begin()->first, 0) << "the box's surfels are unlabelled";
+        int labelled_before = 0;
+        for (const auto& [label, n] : before) labelled_before += n;
+        EXPECT_EQ(after.at(0), unlabelled_before + labelled_before);
+        for (const auto& [label, n] : before) {
+            EXPECT_EQ(inseg.map().SegmentSurfelCount(SegmentId(label)), 0) << "segment " << label;
+        }
+        // The floor and the two walls (thousands of stable surfels each) are still there.
+        EXPECT_GE(inseg.map().SegmentCount() + before.size(), segments_before);
+        EXPECT_GE(inseg.map().SegmentCount(), 3u);
+    }
+}
+
 TEST(InSegTest, RejectsFramesWithBadSizes) {
     InSeg inseg;
     RgbdFrame frame = Render(RoomCorner(), kView0);
