@@ -4,6 +4,8 @@
 #include <string>
 #include <system_error>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "engine/gnn/model.h"
@@ -36,8 +38,14 @@ const std::string& ViewerTestScenePath() {
         const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
                                           ("sgf-viewer-scene-" + BuildStamp()) / "scene_0000";
         if (!synth::IsFinishedScene(dir.string())) {
-            std::filesystem::remove_all(dir);
-            std::filesystem::create_directories(dir.parent_path());
+            // ctest runs the tests of this program in parallel processes, which may all find no
+            // scene: each writes its own in a folder of its own and renames it into place. The
+            // rename is atomic, so the shared folder is either absent or finished; a process
+            // that loses the race uses the winner's scene (the same bytes).
+            const std::filesystem::path staging =
+                dir.parent_path() / (".staging-" + std::to_string(::getpid()));
+            std::filesystem::remove_all(staging);
+            std::filesystem::create_directories(staging);
             synth::CaptureParams params;
             params.width = 320;
             params.height = 240;
@@ -48,7 +56,12 @@ const std::string& ViewerTestScenePath() {
             SGF_ASSERT(context != nullptr);
             render::Renderer renderer(*context);
             synth::WriteSceneFolder(synth::GenerateScene(params.scene, id.scene_seed), params, id,
-                                    dir.string(), &renderer);
+                                    (staging / "scene_0000").string(), &renderer);
+            std::error_code ec;
+            std::filesystem::rename(staging / "scene_0000", dir, ec);
+            SGF_ASSERT_MSG(!ec || synth::IsFinishedScene(dir.string()),
+                           "cannot move the viewer test scene into place");
+            std::filesystem::remove_all(staging, ec);
         }
         return dir.string();
     }();
