@@ -41,6 +41,7 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
     out.stats.layer_nodes.assign(static_cast<std::size_t>(layers), 0);
     out.stats.layer_edges.assign(static_cast<std::size_t>(layers), 0);
     out.stats.layer_ms.assign(static_cast<std::size_t>(layers), 0.0);
+    out.stats.layer_edge_terms.assign(static_cast<std::size_t>(layers), 0);
     if (in.fed.nodes() > 0) {
         SGF_ASSERT(points_per_node_ == 0 || points_per_node_ == in.fed.points_per_node);
         points_per_node_ = in.fed.points_per_node;
@@ -144,6 +145,7 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
                                static_cast<std::ptrdiff_t>(i * graph::kEdgeDescriptorSize);
                 s.descriptor.assign(d, d + graph::kEdgeDescriptorSize);
                 s.level.resize(static_cast<std::size_t>(layers) + 1);
+                s.term.resize(static_cast<std::size_t>(layers));
                 s.level[0].assign(f.Row(i), f.Row(i) + f.dim);
                 changed_edges.insert(keys[i]);
             }
@@ -171,7 +173,7 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
         std::set<SegmentId> layer_nodes = changed_nodes;
         if (l == 0) layer_nodes.insert(regather.begin(), regather.end());
         for (const auto& key : layer_edges) layer_nodes.insert(key.second);
-        RunLayer(l, Sorted(layer_nodes), Sorted(layer_edges));
+        RunLayer(l, Sorted(layer_nodes), Sorted(layer_edges), changed_edges, &out.stats);
         out.stats.layer_nodes[static_cast<std::size_t>(l)] = static_cast<int>(layer_nodes.size());
         out.stats.layer_edges[static_cast<std::size_t>(l)] = static_cast<int>(layer_edges.size());
         out.stats.layer_ms[static_cast<std::size_t>(l)] = MsSince(t);
@@ -217,7 +219,8 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
 }
 
 void IncrementalPredictor::RunLayer(int l, const std::vector<SegmentId>& node_set,
-                                    const std::vector<SegmentPair>& edge_set) {
+                                    const std::vector<SegmentPair>& edge_set,
+                                    const std::set<SegmentPair>& fresh, UpdateStats* stats) {
     const auto level = static_cast<std::size_t>(l);
     const auto gather = [&](const std::map<SegmentId, int>& rows) {
         FeatureRows f{model_->config().node_dim, {}};
@@ -239,15 +242,32 @@ void IncrementalPredictor::RunLayer(int l, const std::vector<SegmentId>& node_se
             rows.emplace(b, 0);
         }
         number(&rows);
+        // The edge-only term for edges whose own features changed (or that have none yet);
+        // the others changed only at an end and keep theirs.
         FeatureRows edge{model_->config().edge_dim, {}};
+        std::vector<EdgeState*> need;
+        for (const auto& key : edge_set) {
+            EdgeState& e = edges_.at(key);
+            if (fresh.count(key) == 0 && !e.term[level].empty()) continue;
+            edge.data.insert(edge.data.end(), e.level[level].begin(), e.level[level].end());
+            need.push_back(&e);
+        }
+        if (!need.empty()) {
+            const FeatureRows term = model_->LayerEdgeTerm(l, edge);
+            for (std::size_t k = 0; k < need.size(); ++k) {
+                need[k]->term[level].assign(term.Row(k), term.Row(k) + term.dim);
+            }
+        }
+        stats->layer_edge_terms[level] = static_cast<int>(need.size());
+        FeatureRows terms{model_->config().hidden_dim, {}};
         std::vector<int> from, to;
         for (const auto& key : edge_set) {
-            const auto& v = edges_.at(key).level[level];
-            edge.data.insert(edge.data.end(), v.begin(), v.end());
+            const auto& v = edges_.at(key).term[level];
+            terms.data.insert(terms.data.end(), v.begin(), v.end());
             from.push_back(rows.at(key.first));
             to.push_back(rows.at(key.second));
         }
-        const FeatureRows out = model_->LayerEdges(l, gather(rows), edge, from, to);
+        const FeatureRows out = model_->LayerEdgesFromTerm(l, gather(rows), terms, from, to);
         for (std::size_t k = 0; k < edge_set.size(); ++k) {
             edges_.at(edge_set[k]).level[level + 1].assign(out.Row(k), out.Row(k) + out.dim);
         }

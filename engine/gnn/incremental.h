@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <vector>
 
 #include "engine/core/ids.h"
@@ -38,11 +39,14 @@ struct UpdateStats {
     std::vector<int> layer_edges;   ///< per GNN layer, edge features computed
     int class_predictions = 0;      ///< nodes whose class distribution was recomputed
     int predicate_predictions = 0;  ///< edges whose predicate distribution was recomputed
-    double node_ms = 0.0;           ///< level-0 node features
-    double edge_ms = 0.0;           ///< level-0 edge features
-    std::vector<double> layer_ms;   ///< per GNN layer
-    double heads_ms = 0.0;          ///< class and predicate heads
-    double total_ms = 0.0;          ///< the whole update, bookkeeping included
+    /// Per GNN layer, edges whose edge-only term (Model::LayerEdgeTerm) was computed; the
+    /// other edges of layer_edges reused the cached one.
+    std::vector<int> layer_edge_terms;
+    double node_ms = 0.0;          ///< level-0 node features
+    double edge_ms = 0.0;          ///< level-0 edge features
+    std::vector<double> layer_ms;  ///< per GNN layer
+    double heads_ms = 0.0;         ///< class and predicate heads
+    double total_ms = 0.0;         ///< the whole update, bookkeeping included
 };
 
 /// Distributions for a set of nodes and directed edges.
@@ -88,11 +92,16 @@ private:
     struct EdgeState {
         std::vector<float> descriptor;          ///< as last encoded
         std::vector<std::vector<float>> level;  ///< layers + 1 feature vectors
+        /// Per layer, Model::LayerEdgeTerm of level[l] (empty until computed): an edge whose
+        /// own features did not change but an end's did reuses it.
+        std::vector<std::vector<float>> term;
         std::vector<float> predicate_probs;
     };
     /// Runs GNN layer `l` for `node_set` / `edge_set` (keys into the cache), storing level l+1.
+    /// `fresh` holds the edges whose level-l features changed in this update.
     void RunLayer(int l, const std::vector<SegmentId>& node_set,
-                  const std::vector<graph::SegmentPair>& edge_set);
+                  const std::vector<graph::SegmentPair>& edge_set,
+                  const std::set<graph::SegmentPair>& fresh, UpdateStats* stats);
 
     const Model* model_;
     int points_per_node_ = 0;

@@ -69,6 +69,12 @@ public:
     /// own. Applies the network's between-layer ReLU to the inputs when `layer` > 0.
     FeatureRows LayerEdges(int layer, const FeatureRows& node, const FeatureRows& edge,
                            const std::vector<int>& from, const std::vector<int>& to) const;
+    /// GNN layer `layer`, edge half in two steps: LayerEdgeTerm is the part that depends on the
+    /// edges' own (previous level) features alone, rows x hidden_dim, and stays valid while
+    /// they do; LayerEdgesFromTerm(node, LayerEdgeTerm(edge), ...) equals LayerEdges.
+    FeatureRows LayerEdgeTerm(int layer, const FeatureRows& edge) const;
+    FeatureRows LayerEdgesFromTerm(int layer, const FeatureRows& node, const FeatureRows& edge_term,
+                                   const std::vector<int>& from, const std::vector<int>& to) const;
     /// GNN layer `layer`, node half: the new features of every row of `node` (previous level)
     /// from the messages of the edges `from` -> `to` given with their new features. A row's
     /// result is right only when all its incoming edges are given.

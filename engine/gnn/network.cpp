@@ -83,6 +83,11 @@ public:
     /// The edge half: new edge features from both ends and the old edge features.
     torch::Tensor UpdateEdges(const torch::Tensor& node, const torch::Tensor& edge,
                               const torch::Tensor& from, const torch::Tensor& to);
+    /// The edge half's term that depends on the old edge features alone, [E, hidden]:
+    /// UpdateEdgesFromTerm with it equals UpdateEdges.
+    torch::Tensor EdgeTerm(const torch::Tensor& edge);
+    torch::Tensor UpdateEdgesFromTerm(const torch::Tensor& node, const torch::Tensor& edge_term,
+                                      const torch::Tensor& from, const torch::Tensor& to);
     /// The node half: new node features from the attention-weighted messages of the incoming
     /// edges (their new features). Rows without incoming edges get a zero message.
     torch::Tensor UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
@@ -315,16 +320,28 @@ torch::Tensor GnnLayerImpl::Messages(const torch::Tensor& node, const torch::Ten
 
 torch::Tensor GnnLayerImpl::UpdateEdges(const torch::Tensor& node, const torch::Tensor& edge,
                                         const torch::Tensor& from, const torch::Tensor& to) {
+    return UpdateEdgesFromTerm(node, EdgeTerm(edge), from, to);
+}
+
+torch::Tensor GnnLayerImpl::EdgeTerm(const torch::Tensor& edge) {
+    const torch::Tensor& w = edge_mlp_->first()->weight;
+    return torch::mm(edge, w.narrow(1, c_.node_dim, c_.edge_dim).t());
+}
+
+torch::Tensor GnnLayerImpl::UpdateEdgesFromTerm(const torch::Tensor& node,
+                                                const torch::Tensor& edge_term,
+                                                const torch::Tensor& from,
+                                                const torch::Tensor& to) {
     // The first layer of MLP([x_from, e, x_to]) split by columns: the node parts are computed
     // once per node instead of once per edge (the same function, far fewer products on graphs
-    // with many edges per node).
+    // with many edges per node), and the edge part can be kept while the edge features are
+    // (incremental inference).
     const torch::nn::Linear& first = edge_mlp_->first();
-    const std::int64_t dn = node.size(1), de = edge.size(1);
+    const std::int64_t dn = node.size(1), de = c_.edge_dim;
     const torch::Tensor& w = first->weight;
-    const torch::Tensor h = torch::mm(node, w.narrow(1, 0, dn).t()).index_select(0, from) +
-                            torch::mm(edge, w.narrow(1, dn, de).t()) +
-                            torch::mm(node, w.narrow(1, dn + de, dn).t()).index_select(0, to) +
-                            first->bias;
+    const torch::Tensor h =
+        torch::mm(node, w.narrow(1, 0, dn).t()).index_select(0, from) + edge_term +
+        torch::mm(node, w.narrow(1, dn + de, dn).t()).index_select(0, to) + first->bias;
     return edge_mlp_->AfterFirst(h);
 }
 
@@ -684,6 +701,33 @@ FeatureRows Model::LayerEdges(int layer, const FeatureRows& node, const FeatureR
         e = torch::relu(e);
     }
     return ToRows(impl_->net->layer(layer)->UpdateEdges(n, e, IndexTensor(from), IndexTensor(to)));
+}
+
+FeatureRows Model::LayerEdgeTerm(int layer, const FeatureRows& edge) const {
+    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
+    if (edge.rows() == 0) return FeatureRows{impl_->config.hidden_dim, {}};
+    SilenceTorchWarnings();  // the handler is per thread: the GNN worker calls these
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    torch::Tensor e = ToTensor(edge);
+    if (layer > 0) e = torch::relu(e);
+    return ToRows(impl_->net->layer(layer)->EdgeTerm(e));
+}
+
+FeatureRows Model::LayerEdgesFromTerm(int layer, const FeatureRows& node,
+                                      const FeatureRows& edge_term, const std::vector<int>& from,
+                                      const std::vector<int>& to) const {
+    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
+    SGF_ASSERT(from.size() == to.size() && from.size() == edge_term.rows());
+    SGF_ASSERT(edge_term.rows() == 0 || edge_term.dim == impl_->config.hidden_dim);
+    if (edge_term.rows() == 0) return FeatureRows{impl_->config.edge_dim, {}};
+    SilenceTorchWarnings();
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    torch::Tensor n = ToTensor(node);
+    if (layer > 0) n = torch::relu(n);
+    return ToRows(impl_->net->layer(layer)->UpdateEdgesFromTerm(
+        n, ToTensor(edge_term), IndexTensor(from), IndexTensor(to)));
 }
 
 FeatureRows Model::LayerNodes(int layer, const FeatureRows& node, const FeatureRows& new_edge,
