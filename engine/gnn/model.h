@@ -64,14 +64,11 @@ public:
     FeatureRows EncodeNodes(const graph::GraphSample& sample, const std::vector<int>& nodes) const;
     /// Level-0 edge features of `descriptors` (count x graph::kEdgeDescriptorSize).
     FeatureRows EncodeEdges(const std::vector<float>& descriptors) const;
-    /// GNN layer `layer` (0-based), edge half: the new features of the edges `from` -> `to`
-    /// (row indices into `node`) from the previous level's features of their ends and their
-    /// own. Applies the network's between-layer ReLU to the inputs when `layer` > 0.
-    FeatureRows LayerEdges(int layer, const FeatureRows& node, const FeatureRows& edge,
-                           const std::vector<int>& from, const std::vector<int>& to) const;
-    /// GNN layer `layer`, edge half in two steps: LayerEdgeTerm is the part that depends on the
-    /// edges' own (previous level) features alone, rows x hidden_dim, and stays valid while
-    /// they do; LayerEdgesFromTerm(node, LayerEdgeTerm(edge), ...) equals LayerEdges.
+    /// GNN layer `layer` (0-based), edge half, in two steps. LayerEdgeTerm: the part that
+    /// depends on the edges' own previous-level features alone (rows x hidden_dim); it stays
+    /// valid while they do. LayerEdgesFromTerm: the new features of the edges `from` -> `to`
+    /// (row indices into `node`) from those terms and the previous level's features of their
+    /// ends. Both apply the network's between-layer ReLU to their inputs when `layer` > 0.
     FeatureRows LayerEdgeTerm(int layer, const FeatureRows& edge) const;
     FeatureRows LayerEdgesFromTerm(int layer, const FeatureRows& node, const FeatureRows& edge_term,
                                    const std::vector<int>& from, const std::vector<int>& to) const;

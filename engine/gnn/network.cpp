@@ -687,22 +687,6 @@ FeatureRows Model::EncodeEdges(const std::vector<float>& descriptors) const {
         const_cast<float*>(descriptors.data()), {e, graph::kEdgeDescriptorSize}, torch::kFloat32)));
 }
 
-FeatureRows Model::LayerEdges(int layer, const FeatureRows& node, const FeatureRows& edge,
-                              const std::vector<int>& from, const std::vector<int>& to) const {
-    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
-    SGF_ASSERT(from.size() == to.size() && from.size() == edge.rows());
-    if (edge.rows() == 0) return FeatureRows{impl_->config.edge_dim, {}};
-    SilenceTorchWarnings();  // the handler is per thread: the GNN worker calls these
-    torch::NoGradGuard no_grad;
-    impl_->net->eval();
-    torch::Tensor n = ToTensor(node), e = ToTensor(edge);
-    if (layer > 0) {
-        n = torch::relu(n);
-        e = torch::relu(e);
-    }
-    return ToRows(impl_->net->layer(layer)->UpdateEdges(n, e, IndexTensor(from), IndexTensor(to)));
-}
-
 FeatureRows Model::LayerEdgeTerm(int layer, const FeatureRows& edge) const {
     SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
     if (edge.rows() == 0) return FeatureRows{impl_->config.hidden_dim, {}};
