@@ -1,5 +1,6 @@
 // `sgfusion synth`: procedural RGB-D sequences with ground truth (docs/DATASET.md).
-//   synth --out DIR --scenes N --seed S [--frames F] [--room TYPE] [--width W --height H] [--clean]
+//   synth --out DIR --scenes N --seed S [--frames F] [--room TYPE | --room-order balanced|seed]
+//         [--width W --height H] [--clean]
 //   synth --stats DIR
 //   synth --contact-sheet DIR --out PNG [--per-scene K] [--max-scenes M]
 #include <fmt/format.h>
@@ -37,6 +38,7 @@ struct SynthArgs {
     std::uint64_t seed = 1;
     int frames = 900;  // 30 s at 30 Hz: a quick hand-held scan (mean coverage ~0.8)
     std::string room;
+    std::string room_order = "balanced";
     int width = 640;
     int height = 480;
     bool clean = false;
@@ -70,6 +72,8 @@ synth::CaptureParams MakeParams(const SynthArgs& args) {
         SGF_ASSERT(synth::ParseRoomType(args.room, &type));  // checked by CLI11
         params.scene.room_type = static_cast<int>(type);
     }
+    params.room_order =
+        args.room_order == "seed" ? synth::RoomOrder::kSeed : synth::RoomOrder::kBalanced;
     return params;
 }
 
@@ -108,7 +112,8 @@ int RunGenerate(const SynthArgs& args) {
         }
         progress.ShowText(fmt::format("scene {}/{}: generating", i + 1, args.scenes));
         const synth::SceneIdentity identity{name, args.seed, i, synth::SceneSeed(args.seed, i)};
-        const synth::Scene scene = synth::GenerateScene(params.scene, identity.scene_seed);
+        const synth::Scene scene =
+            synth::GenerateScene(synth::DatasetSceneParams(params, identity), identity.scene_seed);
         const synth::SceneWriteResult result = synth::WriteSceneFolder(
             scene, params, identity, folder, renderer.get(), [&](int done, int total) {
                 if (done % 10 == 0 || done == total) {
@@ -167,8 +172,14 @@ void RegisterSynthCommand(CLI::App& app, CommandRun& run) {
     for (int t = 0; t < synth::kNumRoomTypes; ++t) {
         rooms.push_back(synth::RoomTypeName(static_cast<synth::RoomType>(t)));
     }
-    cmd->add_option("--room", args->room, "room type (default: chosen by each scene's seed)")
-        ->check(CLI::IsMember(rooms));
+    auto* room = cmd->add_option("--room", args->room,
+                                 "room type of every scene (default: see --room-order)")
+                     ->check(CLI::IsMember(rooms));
+    auto* room_order =
+        cmd->add_option("--room-order", args->room_order,
+                        "balanced: every six scenes hold two bathrooms and one room of each other "
+                        "type; seed: each scene's seed chooses (generator version 3)")
+            ->check(CLI::IsMember({"balanced", "seed"}));
     cmd->add_option("--width", args->width, "image width, pixels")->check(CLI::Range(16, 4096));
     cmd->add_option("--height", args->height, "image height, pixels")->check(CLI::Range(16, 4096));
     cmd->add_flag("--clean", args->clean, "no sensor noise or missing depth");
@@ -181,6 +192,7 @@ void RegisterSynthCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--max-scenes", args->max_scenes, "contact sheet: scenes (rows)")
         ->check(CLI::Range(1, 64));
     stats->excludes(sheet);
+    room->excludes(room_order);
     cmd->callback([args, cmd, &run] {
         if (args->stats_dir.empty() && args->out.empty()) {
             throw CLI::RequiredError(args->sheet_dir.empty() ? "--out (or --stats)" : "--out PNG");

@@ -58,8 +58,9 @@ std::string DemoScene() {
     const std::uint64_t dataset_seed = 1;
     const synth::SceneIdentity identity{synth::SceneFolderName(0), dataset_seed, 0,
                                         synth::SceneSeed(dataset_seed, 0)};
-    synth::WriteSceneFolder(synth::GenerateScene(params.scene, identity.scene_seed), params,
-                            identity, folder.string(), &renderer);
+    synth::WriteSceneFolder(
+        synth::GenerateScene(synth::DatasetSceneParams(params, identity), identity.scene_seed),
+        params, identity, folder.string(), &renderer);
     return folder.string();
 }
 

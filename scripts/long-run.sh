@@ -17,7 +17,8 @@ mkdir -p "$out"
 
 echo "long-run: $ROOMS rooms x $per frames"
 t0=$(date +%s)
-"$SGFUSION" synth --out "$out/rooms-$per" --scenes "$ROOMS" --seed 21 --frames "$per"
+# --room-order seed: the rooms of docs/BENCHMARKS.md's table (generator version 3).
+"$SGFUSION" synth --out "$out/rooms-$per" --scenes "$ROOMS" --seed 21 --frames "$per" --room-order seed
 t1=$(date +%s)
 python3 scripts/long_run_chain.py "$out/rooms-$per" "$ROOMS" "$per" 20.0 "$out/apartment"
 "$SGFUSION" info "$out/apartment"

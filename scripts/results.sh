@@ -9,14 +9,16 @@ DATA=${1:-data}
 MODELS=$DATA/models
 mkdir -p "$MODELS"
 
-"$SGF" synth --out "$DATA/train" --scenes 60 --seed 100 --frames 300
-"$SGF" synth --out "$DATA/train2" --scenes 90 --seed 200 --frames 300
-"$SGF" synth --out "$DATA/train3" --scenes 100 --seed 300 --frames 300
-"$SGF" synth --out "$DATA/train4" --scenes 200 --seed 400 --frames 300
-"$SGF" synth --out "$DATA/train6a" --scenes 75 --seed 600 --frames 300
-"$SGF" synth --out "$DATA/train6b" --scenes 75 --seed 700 --frames 300
-"$SGF" synth --out "$DATA/tune" --scenes 30 --seed 5000 --frames 300
-"$SGF" synth --out "$DATA/test" --scenes 30 --seed 3000 --frames 300
+# These sets were made by generator version 3, whose room types --room-order seed reproduces
+# (docs/DATASET.md, "Room types"); the balanced default would give other rooms.
+"$SGF" synth --out "$DATA/train" --scenes 60 --seed 100 --frames 300 --room-order seed
+"$SGF" synth --out "$DATA/train2" --scenes 90 --seed 200 --frames 300 --room-order seed
+"$SGF" synth --out "$DATA/train3" --scenes 100 --seed 300 --frames 300 --room-order seed
+"$SGF" synth --out "$DATA/train4" --scenes 200 --seed 400 --frames 300 --room-order seed
+"$SGF" synth --out "$DATA/train6a" --scenes 75 --seed 600 --frames 300 --room-order seed
+"$SGF" synth --out "$DATA/train6b" --scenes 75 --seed 700 --frames 300 --room-order seed
+"$SGF" synth --out "$DATA/tune" --scenes 30 --seed 5000 --frames 300 --room-order seed
+"$SGF" synth --out "$DATA/test" --scenes 30 --seed 3000 --frames 300 --room-order seed
 
 # The training sets as folders of links: 150 scenes (the first two sets), 250 (scene_0000-0059
 # from seed 100, scene_0100-0189 from seed 200, scene_0200-0299 from seed 300) and 450 (those

@@ -1,5 +1,6 @@
 #include "engine/synth/dataset_writer.h"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -7,6 +8,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/image_io.h"
+#include "engine/synth/generate.h"
 #include "engine/synth/gt_files.h"
 #include "engine/synth/jpeg_encoder.h"
 #include "engine/synth/random.h"
@@ -111,6 +113,43 @@ CameraIntrinsics KinectIntrinsics(int width, int height) {
 
 std::uint64_t SceneSeed(std::uint64_t dataset_seed, int index) {
     return Rng(dataset_seed).Fork(static_cast<std::uint64_t>(index) + 1).NextU64();
+}
+
+const char* RoomOrderName(RoomOrder order) {
+    return order == RoomOrder::kBalanced ? "balanced" : "seed";
+}
+
+RoomType BalancedRoomType(std::uint64_t dataset_seed, int index) {
+    SGF_ASSERT(index >= 0);
+    constexpr int kBlock = static_cast<int>(kRoomCycle.size());
+    const int first = index - index % kBlock;
+    std::array<int, kNumRoomTypes> left{};  // places left in the block, per type
+    for (RoomType t : kRoomCycle) ++left[static_cast<std::size_t>(t)];
+    // Salted apart from SceneSeed's forks (index + 1), which never reach 2^63.
+    Rng draw = Rng(dataset_seed).Fork((std::uint64_t{1} << 63) + static_cast<std::uint64_t>(first));
+    for (int k = first;; ++k) {
+        RoomType type = RoomTypeForSeed(SceneSeed(dataset_seed, k));
+        if (left[static_cast<std::size_t>(type)] == 0) {
+            int pick = draw.UniformInt(0, kBlock - 1 - (k - first));
+            for (int t = 0; t < kNumRoomTypes; ++t) {
+                pick -= left[static_cast<std::size_t>(t)];
+                if (pick < 0) {
+                    type = static_cast<RoomType>(t);
+                    break;
+                }
+            }
+        }
+        if (k == index) return type;
+        --left[static_cast<std::size_t>(type)];
+    }
+}
+
+SceneParams DatasetSceneParams(const CaptureParams& params, const SceneIdentity& identity) {
+    SceneParams scene = params.scene;
+    if (scene.room_type < 0 && params.room_order == RoomOrder::kBalanced) {
+        scene.room_type = static_cast<int>(BalancedRoomType(identity.dataset_seed, identity.index));
+    }
+    return scene;
 }
 
 std::string SceneFolderName(int index) {

@@ -18,6 +18,15 @@
 
 namespace sgf::synth {
 
+/// How a dataset gives room types to the scenes that do not force one (scene.room_type -1).
+enum class RoomOrder {
+    kBalanced,  ///< every block of six consecutive scenes: two bathrooms, one of each other type
+    kSeed,      ///< each scene's seed alone (RoomTypeForSeed), as generator version 3 and before
+};
+
+/// "balanced", "seed".
+const char* RoomOrderName(RoomOrder order);
+
 /// Everything that shapes a written scene besides the scene itself.
 struct CaptureParams {
     int width = 640;              ///< image size, pixels
@@ -27,7 +36,8 @@ struct CaptureParams {
     TrajectoryParams trajectory;  ///< trajectory.frames = 0 writes gt/ only, no frames
     SensorParams sensor;
     LightingParams lighting;
-    CoverageParams coverage;  ///< camera heights are taken from `trajectory`
+    CoverageParams coverage;                      ///< camera heights are taken from `trajectory`
+    RoomOrder room_order = RoomOrder::kBalanced;  ///< see DatasetSceneParams
 };
 
 /// Identifies a scene within a dataset (written to scene.json and the gt/ JSON files).
@@ -56,6 +66,19 @@ CameraIntrinsics KinectIntrinsics(int width, int height);
 
 /// The seed of scene `index` of a dataset with seed `dataset_seed` (independent of the count).
 std::uint64_t SceneSeed(std::uint64_t dataset_seed, int index);
+
+/// The room type of scene `index` of a dataset under RoomOrder::kBalanced. The scenes are taken
+/// in blocks of six (indices 6b .. 6b+5), each holding kRoomCycle's mix: two bathrooms and one
+/// of each other type. In index order, a scene keeps the type its seed chooses
+/// (RoomTypeForSeed(SceneSeed(...))) while its block still has room for that type, and otherwise
+/// draws one of the block's types left (seeded by the dataset seed and the block). So the first
+/// scene of a block always keeps its seed's type, and any first N scenes hold at least
+/// 2 * floor(N / 6) bathrooms.
+RoomType BalancedRoomType(std::uint64_t dataset_seed, int index);
+
+/// params.scene for scene `identity` of a dataset: with no room type forced, the type
+/// params.room_order gives it (kSeed leaves it to GenerateScene).
+SceneParams DatasetSceneParams(const CaptureParams& params, const SceneIdentity& identity);
 
 /// "scene_0003" for index 3.
 std::string SceneFolderName(int index);

@@ -119,10 +119,7 @@ void AddCurtains(SceneAssembler& a, const Rng& root) {
 }  // namespace
 
 RoomType RoomTypeForSeed(std::uint64_t seed) {
-    static constexpr std::array<RoomType, 6> kCycle = {RoomType::kBedroom,    RoomType::kBathroom,
-                                                       RoomType::kLivingRoom, RoomType::kKitchen,
-                                                       RoomType::kBathroom,   RoomType::kOffice};
-    return kCycle[static_cast<std::size_t>(seed % kCycle.size())];
+    return kRoomCycle[static_cast<std::size_t>(seed % kRoomCycle.size())];
 }
 
 bool InsideRoom(const Scene& scene, const Eigen::Vector2f& xy, float margin_m) {

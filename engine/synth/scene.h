@@ -80,7 +80,7 @@ struct Scene {
 
 /// What GenerateScene may vary; every field has a documented default.
 struct SceneParams {
-    int room_type = -1;       ///< RoomType as int, or -1: chosen by the seed
+    int room_type = -1;       ///< RoomType as int, or -1: chosen by the seed (datasets: RoomOrder)
     float min_side_m = 3.0f;  ///< room side lengths, metres
     float max_side_m = 9.0f;
     float min_height_m = 2.4f;  ///< wall height range, metres
@@ -93,6 +93,6 @@ struct SceneParams {
 Scene GenerateScene(const SceneParams& params, std::uint64_t seed);
 
 /// Version of the generator, written to scene.json; bump it when output changes.
-inline constexpr const char* kGeneratorVersion = "3";
+inline constexpr const char* kGeneratorVersion = "4";
 
 }  // namespace sgf::synth

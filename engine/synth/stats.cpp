@@ -10,6 +10,7 @@
 #include "engine/io/image_io.h"
 #include "engine/io/label_set.h"
 #include "engine/synth/coverage.h"
+#include "engine/synth/scene.h"
 
 namespace sgf::synth {
 namespace {
@@ -72,6 +73,14 @@ void CountScene(const fs::path& path, DatasetStats* stats) {
     }
     const long long frames = j.contains("frames") ? j["frames"].get<long long>() : 0;
     stats->frames += frames;
+    if (j.contains("room_type")) {
+        RoomType type;
+        if (!j["room_type"].is_string() ||
+            !ParseRoomType(j["room_type"].get<std::string>(), &type)) {
+            throw InputError(path.string(), std::nullopt, "room_type is not a room type");
+        }
+        ++stats->scenes_per_room_type[static_cast<std::size_t>(type)];
+    }
     if (frames <= 0 || !j.contains("coverage")) return;
     const json& c = j["coverage"];
     auto bad = [&](const char* what) { return InputError(path.string(), std::nullopt, what); };
@@ -138,6 +147,7 @@ std::vector<std::string> ListSceneFolders(const std::string& dir) {
 
 DatasetStats CollectStats(const std::string& dir) {
     DatasetStats stats;
+    stats.scenes_per_room_type.assign(kNumRoomTypes, 0);
     stats.instances_per_class.assign(io::kNumClasses, 0);
     stats.relationships_per_predicate.assign(io::kNumPredicates, 0);
     stats.coverage_sum_per_class.assign(io::kNumClasses, 0.0);
@@ -158,6 +168,13 @@ std::string FormatStats(const DatasetStats& stats) {
     char line[160];
     std::snprintf(line, sizeof(line), "scenes: %d\nframes: %lld\n", stats.scenes, stats.frames);
     out += line;
+    out += "rooms:";
+    for (std::size_t t = 0; t < stats.scenes_per_room_type.size(); ++t) {
+        std::snprintf(line, sizeof(line), "%s %s %d", t ? "," : "",
+                      RoomTypeName(static_cast<RoomType>(t)), stats.scenes_per_room_type[t]);
+        out += line;
+    }
+    out += "\n";
     if (stats.scenes_with_coverage > 0) {
         std::snprintf(line, sizeof(line),
                       "object coverage: mean %.3f, lowest object %.3f (%d scenes with frames)\n",

@@ -20,6 +20,7 @@ struct ObjectCoverageEntry {
 struct DatasetStats {
     int scenes = 0;
     long long frames = 0;
+    std::vector<int> scenes_per_room_type;               ///< indexed by RoomType, from scene.json
     std::vector<long long> instances_per_class;          ///< indexed by class id (io::kClassNames)
     std::vector<long long> relationships_per_predicate;  ///< indexed by predicate id
     double mean_coverage = 0.0;  ///< mean over scenes with frames of scene.json coverage.mean
@@ -41,9 +42,9 @@ std::vector<std::string> ListSceneFolders(const std::string& dir);
 /// file on unreadable or malformed JSON.
 DatasetStats CollectStats(const std::string& dir);
 
-/// A Markdown report: scenes and frames, the coverage summary (mean, lowest, objects under
-/// half and the least covered ones) when scenes have frames, then a class table (with the mean
-/// coverage per class when known) and a predicate table.
+/// A Markdown report: scenes, frames and rooms per type, the coverage summary (mean, lowest,
+/// objects under half and the least covered ones) when scenes have frames, then a class table (with
+/// the mean coverage per class when known) and a predicate table.
 std::string FormatStats(const DatasetStats& stats);
 
 }  // namespace sgf::synth

@@ -12,6 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/image_io.h"
+#include "engine/synth/dataset_writer.h"
+#include "engine/synth/generate.h"
+#include "engine/synth/scene.h"
 #include "tests/support/cli.h"
 
 namespace {
@@ -93,6 +96,43 @@ TEST(SynthCliTest, StatsAndContactSheet) {
     const sgf::ColorImage image = sgf::io::ReadColorImage(png);
     EXPECT_EQ(image.width(), 6 + 2 * (3 * 256 + 6));
     EXPECT_EQ(image.height(), 6 + 2 * (192 + 6));  // two scenes have frames
+}
+
+TEST(SynthCliTest, RoomOrderBalancesEverySixScenesOrLeavesTypesToTheSeeds) {
+    const fs::path root = TempDir("rooms");
+    const std::string balanced = (root / "balanced").string();
+    const std::string seeded = (root / "seed").string();
+    ASSERT_EQ(RunSgfusion("synth --out " + balanced + " --scenes 12 --seed 1 --frames 0").status,
+              0);
+    ASSERT_EQ(
+        RunSgfusion("synth --out " + seeded + " --scenes 12 --seed 1 --frames 0 --room-order seed")
+            .status,
+        0);
+    const Result stats = RunSgfusion("synth --stats " + balanced);
+    ASSERT_EQ(stats.status, 0) << stats.out;
+    EXPECT_NE(stats.out.find("rooms: bedroom 2, living_room 2, office 2, kitchen 2, bathroom 4\n"),
+              std::string::npos)
+        << stats.out;
+    int kept = 0;
+    for (int i = 0; i < 12; ++i) {
+        const std::string name = sgf::synth::SceneFolderName(i);
+        const auto b = nlohmann::json::parse(
+            sgf::io::ReadTextFile((fs::path(balanced) / name / "scene.json").string()));
+        const auto s = nlohmann::json::parse(
+            sgf::io::ReadTextFile((fs::path(seeded) / name / "scene.json").string()));
+        EXPECT_EQ(b["room_order"], "balanced");
+        EXPECT_EQ(s["room_order"], "seed");
+        EXPECT_EQ(s["room_type"], sgf::synth::RoomTypeName(sgf::synth::RoomTypeForSeed(
+                                      s["scene_seed"].get<std::uint64_t>())));
+        EXPECT_EQ(b["scene_seed"], s["scene_seed"]);
+        kept += b["room_type"] == s["room_type"];
+    }
+    EXPECT_GE(kept, 2);   // at least the first scene of each block
+    EXPECT_LT(kept, 12);  // by seed, these 12 scenes hold one bathroom and five kitchens
+    EXPECT_EQ(RunSgfusion("synth --out " + (root / "x").string() +
+                          " --scenes 1 --room office --room-order seed")
+                  .status,
+              2);
 }
 
 TEST(SynthCliTest, BadArgumentsAreOneLineWithStatus2) {
