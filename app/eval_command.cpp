@@ -61,6 +61,21 @@ nlohmann::json QualityJson(const eval::SegmentQuality& q) {
             {"instances", q.instances.size()}};
 }
 
+// The under-segmented segments of one scene, each with its instances (id, class, surfels).
+nlohmann::json MixedJson(const eval::SegmentQuality& q) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const eval::MixedSegment& m : q.mixed) {
+        nlohmann::json instances = nlohmann::json::array();
+        for (const eval::MixedSegment::Part& p : m.instances) {
+            instances.push_back({{"instance", p.instance},
+                                 {"class", io::kClassNames[static_cast<std::size_t>(p.class_id)]},
+                                 {"surfels", p.surfels}});
+        }
+        out.push_back({{"segment", m.segment}, {"surfels", m.surfels}, {"instances", instances}});
+    }
+    return out;
+}
+
 std::string QualityLine(const std::string& name, const eval::SegmentQuality& q) {
     return fmt::format(
         "{:<14} purity {:.3f}  under-seg {:.3f}  coverage {:.3f}  matched {:.3f}  "
@@ -232,6 +247,7 @@ int RunEval(EvalArgs args) {
                   << "\n";
         nlohmann::json entry = QualityJson(per_scene.back());
         entry["scene"] = std::filesystem::path(folder).filename().string();
+        entry["mixed_segments"] = MixedJson(per_scene.back());
         scenes.push_back(entry);
     }
     const eval::SegmentQuality all = eval::Combine(per_scene);

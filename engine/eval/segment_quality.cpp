@@ -48,7 +48,18 @@ SegmentQuality EvaluateSegments(const GtSurface& gt, const std::vector<Eigen::Ve
         }
         assigned += total;
         majority_sum += first;
-        if (second > params.second_instance_share * total) ++under;
+        if (second > params.second_instance_share * total) {
+            ++under;
+            MixedSegment m{seg, total, {}};
+            for (const auto& [instance, n] : counts) {
+                const int cls =
+                    instance < gt.instance_class.size() ? gt.instance_class[instance] : 0;
+                m.instances.push_back({instance, cls, n});
+            }
+            std::stable_sort(m.instances.begin(), m.instances.end(),
+                             [](const auto& a, const auto& b) { return a.surfels > b.surfels; });
+            q.mixed.push_back(std::move(m));
+        }
         if (first >= params.match_min_share * total &&
             second <= params.match_max_other_share * total) {
             matched += total;

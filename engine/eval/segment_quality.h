@@ -29,6 +29,18 @@ struct InstanceCoverage {
     std::size_t covered_samples = 0;
 };
 
+/// One under-segmented segment: its assigned surfels by instance, largest first.
+struct MixedSegment {
+    struct Part {
+        std::uint32_t instance = 0;
+        int class_id = 0;
+        std::size_t surfels = 0;
+    };
+    std::int64_t segment = 0;
+    std::size_t surfels = 0;  ///< assigned surfels (on some instance's GT surface)
+    std::vector<Part> instances;
+};
+
 /// The metrics over one scene (or, after Accumulate, several).
 struct SegmentQuality {
     double purity = 0.0;                ///< surfel-weighted mean majority share, [0,1]
@@ -43,6 +55,7 @@ struct SegmentQuality {
     std::size_t segments = 0;                 ///< segments with at least one assigned surfel
     std::size_t surfels = 0;                  ///< surfels evaluated
     std::vector<InstanceCoverage> instances;  ///< instances with visible surface
+    std::vector<MixedSegment> mixed;          ///< the under-segmented segments (one scene only)
 };
 
 /// Scores segmented surfels (`positions` with `segment` labels, 0 = unlabelled and skipped)
