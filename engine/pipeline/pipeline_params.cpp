@@ -30,7 +30,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PropagationParams, overlap_ratio
                                                 merge_label_share_min, new_segment_px_min,
                                                 split_region_px_min, label_confidence_max,
                                                 fragment_surfels_max, fragment_age_frames,
-                                                fragment_check_frames)
+                                                fragment_check_frames, young_segment_frames)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ReconParams, pyramid, segmentation, fusion,
                                                 propagation, threshold_reference_px)
 }  // namespace sgf::recon
@@ -145,6 +145,7 @@ void ValidatePipelineParams(const PipelineParams& p, const std::string& source) 
     c.AtLeast("recon.propagation.fragment_surfels_max", pr.fragment_surfels_max, 0);
     c.AtLeast("recon.propagation.fragment_age_frames", pr.fragment_age_frames, 1);
     c.AtLeast("recon.propagation.fragment_check_frames", pr.fragment_check_frames, 1);
+    c.AtLeast("recon.propagation.young_segment_frames", pr.young_segment_frames, 0);
     c.AtLeast("recon.threshold_reference_px", p.recon.threshold_reference_px, 0);
     const graph::GraphParams& g = p.graph;
     c.AtLeast("graph.neighbour_inflation_m", g.neighbour_inflation_m, 0.0f);

@@ -84,6 +84,29 @@ bool LabelPropagator::Qualifies(int region, const Overlap& o) const {
 // taken label). A label seen in two large regions separated by edges is thereby split
 // rather than spread over both (a leak in an earlier frame does not stay baked in), and its
 // surfels in the other region move to that region's label as their confidence runs out.
+// The label with the most pixels in `region` that is a root, not taken this frame, was created
+// fewer than young_segment_frames ago and shows most of its pixels of this frame in `region`;
+// 0 when there is none.
+std::int32_t LabelPropagator::YoungOverlap(int region) const {
+    if (params_.young_segment_frames <= 0) return 0;
+    const Overlap* best = nullptr;
+    for (const Overlap& o : overlaps_[static_cast<std::size_t>(region)]) {
+        const auto l = static_cast<std::size_t>(o.label);
+        if (l >= born_.size() || born_[l] == 0 ||
+            frame_ - born_[l] >= params_.young_segment_frames || Root(o.label) != o.label ||
+            std::find(taken_.begin(), taken_.end(), o.label) != taken_.end()) {
+            continue;
+        }
+        // Most of what the frame sees of the young label lies in this region.
+        if (static_cast<float>(o.pixels) <
+            params_.merge_label_share_min * static_cast<float>(LabelPixels(o.label))) {
+            continue;
+        }
+        if (!best || o.pixels > best->pixels) best = &o;
+    }
+    return best ? best->label : 0;
+}
+
 void LabelPropagator::ChooseLabels(int region_count, SurfelMap* map,
                                    std::vector<std::pair<int, int>>* votes) {
     claims_.clear();
@@ -118,6 +141,11 @@ void LabelPropagator::ChooseLabels(int region_count, SurfelMap* map,
             // Too small to start a segment: its surfels stay unlabelled until a bigger region
             // covers them (boundary slivers would otherwise become tiny mixed segments).
             if (region_px_[static_cast<std::size_t>(r)] < params_.new_segment_px_min) continue;
+            if (const std::int32_t young = YoungOverlap(r); young != 0) {
+                taken_.push_back(young);
+                chosen = young;
+                continue;
+            }
             const auto label = static_cast<std::int32_t>(map->NewSegment().value());
             parent_.resize(static_cast<std::size_t>(label) + 1);
             parent_[static_cast<std::size_t>(label)] = label;

@@ -49,6 +49,7 @@ private:
     void Merge(const std::vector<std::pair<int, int>>& pairs, SurfelMap* map,
                std::vector<SegmentEvent>* events, PropagationStats* stats);
     void DropFragments(SurfelMap* map, PropagationStats* stats);
+    std::int32_t YoungOverlap(int region) const;
     void AssignSurfels(const Image<int>& regions, const PixelSurfels& pixels, SurfelMap* map,
                        Image<int>* segment_ids);
     void SpreadLocalLabels(const Image<int>& regions, const PixelSurfels& pixels,

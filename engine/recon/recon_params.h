@@ -89,6 +89,10 @@ struct PropagationParams {
     int fragment_surfels_max = 30;
     int fragment_age_frames = 30;    ///< frames since the segment was created, >= 1
     int fragment_check_frames = 10;  ///< look for fragments every this many frames, >= 1
+    /// A region that would start a new segment first continues one it already overlaps that
+    /// was created fewer than this many frames ago (a split in progress, whose new label is
+    /// still too small to qualify), instead of starting another each frame. 0 = off, >= 0
+    int young_segment_frames = 30;
 };
 
 /// All parameters of InSeg.
