@@ -165,10 +165,13 @@ TEST(SynthCliTest, MalformedCoverageInSceneJsonIsNamedInOneLine) {
     const auto good = meta;
     for (const auto& [change, reason] :
          {std::pair{"label", "unknown label"}, std::pair{"id", "non-integer id"},
-          std::pair{"fraction", "without a fraction"}, std::pair{"frames", "frames is not"}}) {
+          std::pair{"fraction", "without a fraction"}, std::pair{"frames", "frames is not"},
+          std::pair{"room_type", "room_type is not a room type"}}) {
         meta = good;
         if (std::string(change) == "frames") {
             meta["frames"] = "five";
+        } else if (std::string(change) == "room_type") {
+            meta["room_type"] = "spaceship";
         } else {
             meta["coverage"]["objects"][0][change] = "spaceship";
         }

@@ -33,7 +33,8 @@ struct SplitScene {
                 Surfel s;
                 s.position = Eigen::Vector3f(0.01f * x, 0.01f * y, 1.0f);
                 const std::uint32_t i = map.Add(s);
-                map.SetLabel(i, old_label, Right(x) ? 1.0f + static_cast<float>((x + y) % 10) : 10.0f);
+                map.SetLabel(i, old_label,
+                             Right(x) ? 1.0f + static_cast<float>((x + y) % 10) : 10.0f);
                 pixels.surfel.at(x, y) = static_cast<std::int32_t>(i);
                 pixels.is_new.at(x, y) = 0;
                 regions.at(x, y) = Right(x) ? 2 : 1;
