@@ -66,13 +66,19 @@ TEST(OnlineCliTest, SyncRunsAreIdenticalAndWriteGraphsEveryKFrames) {
         fused += s.at("fusion_weight").get<double>() > 1.0;
         ASSERT_TRUE(s.contains("history")) << s.at("id");
         ++with_history;
+        // Weights grow with each fused prediction. A segment that leaves the network's nodes
+        // (as when it falls under 512 surfels) is forgotten and starts again at one prediction's
+        // weight.
         int last = -1;
         double weight = 0.0;
         for (const auto& h : s.at("history")) {
             EXPECT_GE(h.at("frame").get<int>(), last);
-            EXPECT_GE(h.at("fusion_weight").get<double>(), weight);
+            const double w = h.at("fusion_weight").get<double>();
+            if (w < weight) {
+                EXPECT_EQ(w, 1.0) << "segment " << s.at("id") << " frame " << h.at("frame");
+            }
             last = h.at("frame").get<int>();
-            weight = h.at("fusion_weight").get<double>();
+            weight = w;
         }
         EXPECT_LE(last, 50);
         EXPECT_EQ(s.at("last_predicted_frame").get<int>(), last);
