@@ -15,19 +15,22 @@
 #include "engine/io/frame_source.h"
 #include "engine/io/image_io.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/recon/inseg.h"
 
 namespace sgf::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kExtractVersion = 2;  // bump when extraction or labelling changes
+constexpr int kExtractVersion = 2;  // bump when extraction or labelling changes (and InSeg:
+                                    // recon::kInSegVersion)
 
 std::string CacheKey(const PipelineParams& params, const ExtractParams& extract,
                      const std::string& scene_json) {
     std::ostringstream s;
-    s << kExtractVersion << PipelineParamsToJson(params, -1) << extract.points_per_node << ':'
-      << extract.seed << ':' << extract.assign_distance_m << ':' << Fnv1a64(scene_json);
+    s << kExtractVersion << ':' << recon::kInSegVersion << PipelineParamsToJson(params, -1)
+      << extract.points_per_node << ':' << extract.seed << ':' << extract.assign_distance_m << ':'
+      << Fnv1a64(scene_json);
     for (double f : extract.fractions) s << ':' << f;
     std::ostringstream hex;
     hex << std::hex << Fnv1a64(s.str());

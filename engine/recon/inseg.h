@@ -17,6 +17,11 @@
 
 namespace sgf::recon {
 
+/// Version of InSeg's behaviour beyond its parameters: bump it when a code change alters the
+/// segments that the same ReconParams give (caches of extracted graphs are keyed by it).
+/// 1: merge candidates only where the pair can vote (2026-12-20).
+inline constexpr int kInSegVersion = 1;
+
 /// Wall-clock time of each stage of one frame, milliseconds.
 struct StageTimings {
     double preprocess_ms = 0.0;    ///< pyramid, filter, vertex and normal maps

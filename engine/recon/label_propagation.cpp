@@ -157,9 +157,11 @@ void LabelPropagator::ChooseLabels(int region_count, SurfelMap* map,
             chosen = label;
             continue;
         }
-        // A second label shares the region when it covers a good part of the region; the pair
-        // votes for a merge only when the region also holds most of both labels as seen in this
-        // frame (a region that leaks into a corner of another segment does not vote).
+        // A second label shares the region when it covers a good part of the region and the
+        // region also holds most of both labels as seen in this frame; the pair votes for a
+        // merge, and the second label's surfels here keep it until the vote decides. A label
+        // mostly elsewhere (a leak into a corner of another segment) does not vote, and its
+        // surfels here move to the region's label as their confidence runs out.
         auto& list = overlaps_[static_cast<std::size_t>(r)];
         const float assoc = static_cast<float>(associated_[static_cast<std::size_t>(r)]);
         const float share = params_.merge_label_share_min;
@@ -173,11 +175,13 @@ void LabelPropagator::ChooseLabels(int region_count, SurfelMap* map,
             if (o.label == chosen || o.pixels < params_.overlap_px_min ||
                 static_cast<float>(o.pixels) < params_.merge_ratio_min * assoc)
                 continue;
+            const bool can_vote =
+                best_inside &&
+                static_cast<float>(o.pixels) >= share * static_cast<float>(LabelPixels(o.label));
+            if (!can_vote) continue;
             o.merge_candidate = true;
             has_candidates_[static_cast<std::size_t>(r)] = 1;
-            if (best_inside &&
-                static_cast<float>(o.pixels) >= share * static_cast<float>(LabelPixels(o.label)))
-                votes->emplace_back(chosen, o.label);
+            votes->emplace_back(chosen, o.label);
         }
     }
 }

@@ -65,9 +65,9 @@ PropagationParams SplitParams(int young_segment_frames) {
 // With young_segment_frames on, the right region keeps the segment it started: the surfels that
 // give up the old label all go to it, and its id stays. Off, the region starts another segment
 // in each frame until one is big enough to qualify as its label (30 % of the region): each new
-// one takes over the surfels of the one before, which is removed again. (Then the old label's
-// remaining surfels in the region wait for a merge vote, the region sharing two labels; that
-// holds either way.)
+// one takes over the surfels of the one before, which is removed again. Either way the old
+// label, most of which is in the left region, cannot merge with the right one, so its surfels
+// there do not wait for a merge vote: by frame 10 (the highest confidence) all have moved.
 TEST(LabelPropagationTest, ARegionSplittingOffContinuesTheSegmentItStarted) {
     for (int young : {30, 0}) {
         SCOPED_TRACE("young_segment_frames " + std::to_string(young));
@@ -92,7 +92,7 @@ TEST(LabelPropagationTest, ARegionSplittingOffContinuesTheSegmentItStarted) {
         std::map<std::int32_t, int> right = scene.RightLabels();
         right.erase(scene.old_label.value());
         ASSERT_EQ(right.size(), 1u);
-        EXPECT_GE(right.begin()->second, 24) << "30 % of the region left the old label";
+        EXPECT_EQ(right.begin()->second, 80) << "every right surfel left the old label";
         if (young > 0) {
             EXPECT_EQ(created, 1);
             EXPECT_EQ(added, 1);
@@ -104,7 +104,7 @@ TEST(LabelPropagationTest, ARegionSplittingOffContinuesTheSegmentItStarted) {
             EXPECT_EQ(removed, created - 1);
             EXPECT_EQ(new_labels.size(), static_cast<std::size_t>(created));
         }
-        EXPECT_EQ(scene.map.SegmentSurfelCount(scene.old_label), 200 - right.begin()->second);
+        EXPECT_EQ(scene.map.SegmentSurfelCount(scene.old_label), 120);
     }
 }
 
