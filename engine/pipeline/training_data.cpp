@@ -22,8 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kExtractVersion = 2;  // bump when extraction or labelling changes (and InSeg:
-                                    // recon::kInSegVersion)
+// Bump when extraction or labelling changes (segmentation changes bump recon::kInSegVersion).
+constexpr int kExtractVersion = 2;
 
 std::string CacheKey(const PipelineParams& params, const ExtractParams& extract,
                      const std::string& scene_json) {

@@ -78,12 +78,6 @@ bool LabelPropagator::Qualifies(int region, const Overlap& o) const {
            static_cast<float>(o.pixels) >= params_.overlap_ratio_min * assoc;
 }
 
-// Each label goes to at most one large region per frame: regions claim labels in order of
-// overlap (most associated pixels first), and a region of split_region_px_min pixels or more
-// whose labels are all taken by bigger overlaps starts a new segment (smaller regions share the
-// taken label). A label seen in two large regions separated by edges is thereby split
-// rather than spread over both (a leak in an earlier frame does not stay baked in), and its
-// surfels in the other region move to that region's label as their confidence runs out.
 // The label with the most pixels in `region` that is a root, not taken this frame, was created
 // fewer than young_segment_frames ago and shows most of its pixels of this frame in `region`;
 // 0 when there is none.
@@ -107,6 +101,12 @@ std::int32_t LabelPropagator::YoungOverlap(int region) const {
     return best ? best->label : 0;
 }
 
+// Each label goes to at most one large region per frame: regions claim labels in order of
+// overlap (most associated pixels first), and a region of split_region_px_min pixels or more
+// whose labels are all taken by bigger overlaps starts a new segment (smaller regions share the
+// taken label). A label seen in two large regions separated by edges is thereby split
+// rather than spread over both (a leak in an earlier frame does not stay baked in), and its
+// surfels in the other region move to that region's label as their confidence runs out.
 void LabelPropagator::ChooseLabels(int region_count, SurfelMap* map,
                                    std::vector<std::pair<int, int>>* votes) {
     claims_.clear();
