@@ -78,6 +78,10 @@ bool LabelPropagator::Qualifies(int region, const Overlap& o) const {
            static_cast<float>(o.pixels) >= params_.overlap_ratio_min * assoc;
 }
 
+bool LabelPropagator::Taken(std::int32_t label) const {
+    return std::find(taken_.begin(), taken_.end(), label) != taken_.end();
+}
+
 // The label with the most pixels in `region` that is a root, not taken this frame, was created
 // fewer than young_segment_frames ago and shows most of its pixels of this frame in `region`;
 // 0 when there is none.
@@ -88,7 +92,7 @@ std::int32_t LabelPropagator::YoungOverlap(int region) const {
         const auto l = static_cast<std::size_t>(o.label);
         if (l >= born_.size() || born_[l] == 0 ||
             frame_ - born_[l] >= params_.young_segment_frames || Root(o.label) != o.label ||
-            std::find(taken_.begin(), taken_.end(), o.label) != taken_.end()) {
+            Taken(o.label)) {
             continue;
         }
         // Most of what the frame sees of the young label lies in this region.
@@ -128,7 +132,7 @@ void LabelPropagator::ChooseLabels(int region_count, SurfelMap* map,
             if (!Qualifies(r, o)) break;  // sorted by pixels: the rest do not qualify either
             // Small regions (noise fragments of a segment) share a taken label.
             if (region_px_[static_cast<std::size_t>(r)] >= params_.split_region_px_min &&
-                std::find(taken_.begin(), taken_.end(), o.label) != taken_.end())
+                Taken(o.label))
                 continue;
             taken_.push_back(o.label);
             region_label_[static_cast<std::size_t>(r)] = o.label;

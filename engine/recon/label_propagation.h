@@ -50,6 +50,8 @@ private:
                std::vector<SegmentEvent>* events, PropagationStats* stats);
     void DropFragments(SurfelMap* map, PropagationStats* stats);
     std::int32_t YoungOverlap(int region) const;
+    /// True when `label` went to a region in this frame.
+    bool Taken(std::int32_t label) const;
     void AssignSurfels(const Image<int>& regions, const PixelSurfels& pixels, SurfelMap* map,
                        Image<int>* segment_ids);
     void SpreadLocalLabels(const Image<int>& regions, const PixelSurfels& pixels,

@@ -55,8 +55,9 @@ const std::string& ViewerTestScenePath() {
             auto context = render::CreateOsMesaContext({}, &error);
             SGF_ASSERT(context != nullptr);
             render::Renderer renderer(*context);
-            synth::WriteSceneFolder(synth::GenerateScene(params.scene, id.scene_seed), params, id,
-                                    (staging / "scene_0000").string(), &renderer);
+            synth::WriteSceneFolder(
+                synth::GenerateScene(synth::DatasetSceneParams(params, id), id.scene_seed), params,
+                id, (staging / "scene_0000").string(), &renderer);
             std::error_code ec;
             std::filesystem::rename(staging / "scene_0000", dir, ec);
             SGF_ASSERT_MSG(!ec || synth::IsFinishedScene(dir.string()),
