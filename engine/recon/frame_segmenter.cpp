@@ -1,5 +1,6 @@
 #include "engine/recon/frame_segmenter.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sgf::recon {
@@ -10,6 +11,17 @@ constexpr int kDx4[4] = {1, -1, 0, 0};
 constexpr int kDy4[4] = {0, 0, 1, -1};
 constexpr int kDx8[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy8[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+
+int ColorDistance2(Rgb8 a, Rgb8 b) {
+    const int dr = a.r - b.r, dg = a.g - b.g, db = a.b - b.b;
+    return dr * dr + dg * dg + db * db;
+}
+
+// Squared colour threshold in integer units; 0 turns the colour test off.
+int ColorMax2(float color_step_max) {
+    if (color_step_max <= 0.0f) return 0;
+    return std::max(1, static_cast<int>(std::floor(color_step_max * color_step_max)));
+}
 
 }  // namespace
 
@@ -80,6 +92,13 @@ void FrameSegmenter::ComputeEdges(const FrameGeometry& g) {
 // Regions
 // ---------------------------------------------------------------------------------------------
 
+// Regions grow over 4 (or 8) neighbours that are not edge pixels. With color_step_max, growth
+// also stops between two neighbours whose colours differ by more than it: a colour step cuts
+// a region only where it closes a contour (a window in its wall, a cushion on its sofa), while
+// shading, texture and sensor noise, which rarely close one, leave the region whole. Unlike an
+// edge pixel, a colour step takes no pixels off either side; only specks that differ from all
+// their neighbours end up as regions below min_region_px.
+
 int FrameSegmenter::GrowRegions(const FrameGeometry& g, Image<int>* labels) {
     const int w = g.width(), h = g.height();
     if (labels->width() != w || labels->height() != h) *labels = Image<int>(w, h);
@@ -91,6 +110,9 @@ int FrameSegmenter::GrowRegions(const FrameGeometry& g, Image<int>* labels) {
     const std::uint8_t* edge = edges_.data();
     region_sizes_.assign(1, 0);
     int next = 1;
+    const Rgb8* color = g.color.data();
+    const bool has_color = g.color.width() == w && g.color.height() == h;
+    const int color_max2 = has_color ? ColorMax2(params_.color_step_max) : 0;
     for (int seed = 0; seed < w * h; ++seed) {
         if (edge[seed] || lab[seed] != 0) continue;
         int size = 0;
@@ -107,6 +129,7 @@ int FrameSegmenter::GrowRegions(const FrameGeometry& g, Image<int>* labels) {
                 if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
                 const int q = qy * w + qx;
                 if (edge[q] || lab[q] != 0) continue;
+                if (color_max2 > 0 && ColorDistance2(color[p], color[q]) > color_max2) continue;
                 lab[q] = next;
                 stack_.push_back(q);
             }

@@ -40,6 +40,9 @@ struct SegmentationParams {
                                       ///< plane, 1/m, > 0
     float depth_jump_rel = 0.1f;      ///< depth edge when neighbouring depths differ by more than
                                       ///< this share, (0,1]
+    float color_step_max = 0.0f;      ///< regions do not grow between neighbours whose RGB
+                                      ///< (0-255 each) differ by more than this Euclidean
+                                      ///< distance; 0 = geometry only, >= 0; docs/PIPELINE.md
     bool eight_connected = false;     ///< region growing over 8 neighbours instead of 4
     int min_region_px = 30;           ///< smaller regions are unlabelled (0), working pixels, >= 1
     int edge_fill_iterations = 2;     ///< edge pixels join the best adjacent region this many

@@ -38,6 +38,7 @@ PipelineParams Changed() {
     s.min_region_px = 11;
     s.edge_fill_iterations = 3;
     s.edge_fill_on_plane = true;
+    s.color_step_max = 42.0f;
     auto& f = p.recon.fusion;
     f.index_map_scale = 2;
     f.assoc_depth_rel = 0.04f;
@@ -94,6 +95,7 @@ TEST(PipelineParamsTest, JsonRoundTripKeepsEveryMember) {
     EXPECT_EQ(b.segmentation.min_region_px, a.segmentation.min_region_px);
     EXPECT_EQ(b.segmentation.edge_fill_iterations, a.segmentation.edge_fill_iterations);
     EXPECT_EQ(b.segmentation.edge_fill_on_plane, a.segmentation.edge_fill_on_plane);
+    EXPECT_EQ(b.segmentation.color_step_max, a.segmentation.color_step_max);
     EXPECT_EQ(b.fusion.index_map_scale, a.fusion.index_map_scale);
     EXPECT_EQ(b.fusion.assoc_depth_rel, a.fusion.assoc_depth_rel);
     EXPECT_EQ(b.fusion.assoc_depth_abs_m, a.fusion.assoc_depth_abs_m);
@@ -151,6 +153,8 @@ TEST(PipelineParamsTest, UnknownKeysAndOutOfRangeValuesAreNamed) {
     EXPECT_EQ(ErrorOf("[1, 2]"), "not a JSON object");
     EXPECT_EQ(ErrorOf(R"({"recon": {"segmentation": {"min_region_px": 0}}})"),
               "recon.segmentation.min_region_px must be at least 1, not 0");
+    EXPECT_EQ(ErrorOf(R"({"recon": {"segmentation": {"color_step_max": -5}}})"),
+              "recon.segmentation.color_step_max must be at least 0, not -5");
     EXPECT_EQ(ErrorOf(R"({"recon": {"pyramid": {"working_level": 9}}})"),
               "recon.pyramid.working_level must be in [0, 5], not 9");
     EXPECT_EQ(ErrorOf(R"({"recon": {"fusion": {"assoc_depth_rel": 0}}})"),

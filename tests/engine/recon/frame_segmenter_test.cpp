@@ -1,5 +1,6 @@
 // Edge filling of the frame segmentation on hand-made geometry: a wall facing the camera with a
-// small box in front of it, too small to be a region of its own.
+// small box in front of it, too small to be a region of its own. And colour steps: a window
+// flush in a shaded, speckled wall.
 #include "engine/recon/frame_segmenter.h"
 
 #include <gtest/gtest.h>
@@ -64,6 +65,65 @@ TEST(FrameSegmenterTest, OnPlaneFillKeepsTheRimOffTheWallAndStillClosesTheWallsG
     EXPECT_EQ(LabelAt(labels, 10, 12), wall);
     EXPECT_EQ(LabelAt(labels, 14, 12), wall);
     EXPECT_EQ(LabelAt(labels, 12, 10), wall);
+}
+
+// A flat wall at z = 2 m, shaded from left to right (2 levels per pixel), with a window of
+// another colour flush in it (x, y in 8..17) and a dark scratch (x = 3, y in 2..9) that does not
+// close a contour.
+FrameGeometry FlatWallWithWindow() {
+    FrameGeometry g;
+    g.level = 2;
+    g.depth_m = DepthImage(kSize, kSize, 0.0f);
+    g.color = ColorImage(kSize, kSize);
+    g.vertex_camera = Image<Eigen::Vector3f>(kSize, kSize, Eigen::Vector3f::Zero());
+    g.normal_camera = Image<Eigen::Vector3f>(kSize, kSize, Eigen::Vector3f::Zero());
+    for (int y = 0; y < kSize; ++y) {
+        for (int x = 0; x < kSize; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * kSize + x;
+            const float z = 2.0f;
+            g.depth_m.data()[i] = z;
+            g.vertex_camera.data()[i] = {(x - kC) / kF * z, (y - kC) / kF * z, z};
+            g.normal_camera.data()[i] = {0.0f, 0.0f, -1.0f};
+            const auto shade = static_cast<std::uint8_t>(150 + 2 * x);
+            Rgb8 c{shade, shade, static_cast<std::uint8_t>(shade - 10)};
+            if (x >= 8 && x <= 17 && y >= 8 && y <= 17) c = {90, 110, 140};
+            if (x == 3 && y >= 2 && y <= 9) c = {40, 40, 40};
+            g.color.data()[i] = c;
+        }
+    }
+    return g;
+}
+
+TEST(FrameSegmenterTest, GeometryAloneKeepsAFlushWindowInItsWall) {
+    SegmentationParams params;
+    ASSERT_EQ(params.color_step_max, 0.0f);  // the default (docs/PIPELINE.md says why)
+    FrameSegmenter segmenter(params);
+    Image<int> labels;
+    ASSERT_EQ(segmenter.Segment(FlatWallWithWindow(), &labels), 1);
+    EXPECT_EQ(LabelAt(labels, 12, 12), LabelAt(labels, 1, 1));
+}
+
+TEST(FrameSegmenterTest, AColourStepCutsOnlyWhereItClosesAContour) {
+    SegmentationParams params;
+    params.color_step_max = 30.0f;
+    FrameSegmenter segmenter(params);
+    Image<int> labels;
+    // Wall and window; the scratch (8 pixels) is below min_region_px and stays unlabelled.
+    ASSERT_EQ(segmenter.Segment(FlatWallWithWindow(), &labels), 2);
+    const int wall = LabelAt(labels, 1, 1);
+    const int window = LabelAt(labels, 12, 12);
+    ASSERT_GT(wall, 0);
+    ASSERT_GT(window, 0);
+    EXPECT_NE(wall, window);
+    EXPECT_EQ(LabelAt(labels, 8, 8), window);
+    EXPECT_EQ(LabelAt(labels, 17, 17), window);
+    // The shading (2 levels a pixel) does not cut: both sides of the wall and the pixels on
+    // either side of the scratch are one region; no pixel is an edge pixel.
+    EXPECT_EQ(LabelAt(labels, 23, 23), wall);
+    EXPECT_EQ(LabelAt(labels, 2, 5), wall);
+    EXPECT_EQ(LabelAt(labels, 4, 5), wall);
+    EXPECT_EQ(LabelAt(labels, 3, 5), 0);
+    EXPECT_EQ(segmenter.edges().data()[8 * kSize + 8], 0);
 }
 
 }  // namespace
