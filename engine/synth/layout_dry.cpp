@@ -46,7 +46,17 @@ void FurnishBedroom(SceneAssembler& a, const Rng& root) {
     }
     for (int attempt = 0; twin && attempt < 3; ++attempt) {
         Rng r = RoleRng(root, "bed", 10 + attempt);
-        if (BedWithNightstands(a, r, true) != 0) break;
+        const std::uint32_t second = BedWithNightstands(a, r, true);
+        if (second != 0) {
+            bed = bed != 0 ? bed : second;
+            break;
+        }
+    }
+    // Small rooms with a door and several curtained windows can leave no wall for a bed. The
+    // bed then stands in the open; rooms that found a wall above are unchanged by this.
+    for (int attempt = 0; attempt < 4 && bed == 0; ++attempt) {
+        Rng r = RoleRng(root, "bed", 20 + attempt);
+        bed = FreeStandingBed(a, r);
     }
     if (plan.Bernoulli(0.85)) {
         Rng r = RoleRng(root, "wardrobe");

@@ -135,6 +135,32 @@ std::uint32_t DeskWithChair(SceneAssembler& a, Rng& rng, ChairKind chair) {
     return id;
 }
 
+namespace {
+
+void AddPillows(SceneAssembler& a, Rng& rng, std::uint32_t bed,
+                const std::vector<Anchor>& anchors) {
+    for (const Anchor& anchor : anchors) {
+        if (anchor.role != "pillow") continue;
+        const Vector3f c = anchor.box.center();
+        const std::uint32_t pillow =
+            a.AddChild(BuildPillow(anchor.box.sizes(), rng, a.cell_m()), bed,
+                       Placement{0, Vector3f(c.x(), c.y(), anchor.box.min().z())});
+        a.Relate(pillow, io::kPartOf, bed);
+    }
+}
+
+}  // namespace
+
+std::uint32_t FreeStandingBed(SceneAssembler& a, Rng& rng) {
+    Draft bed = BuildBed(true, rng, a.cell_m());
+    const std::vector<Anchor> anchors = bed.anchors;
+    const std::optional<Placement> p = a.FindFreeSpot(bed, rng, 0.05f, 0.05f, 400);
+    if (!p) return 0;
+    const std::uint32_t id = a.PlaceRelative(std::move(bed), 0, *p, true);
+    if (id != 0) AddPillows(a, rng, id, anchors);
+    return id;
+}
+
 std::uint32_t BedWithNightstands(SceneAssembler& a, Rng& rng, bool single) {
     Draft bed = BuildBed(single, rng, a.cell_m());
     const std::vector<Anchor> anchors = bed.anchors;
@@ -143,14 +169,7 @@ std::uint32_t BedWithNightstands(SceneAssembler& a, Rng& rng, bool single) {
     q.tries = 80;
     const std::uint32_t id = a.PlaceAgainstWall(std::move(bed), rng, q);
     if (id == 0) return 0;
-    for (const Anchor& anchor : anchors) {
-        if (anchor.role != "pillow") continue;
-        const Vector3f c = anchor.box.center();
-        const std::uint32_t pillow =
-            a.AddChild(BuildPillow(anchor.box.sizes(), rng, a.cell_m()), id,
-                       Placement{0, Vector3f(c.x(), c.y(), anchor.box.min().z())});
-        a.Relate(pillow, io::kPartOf, id);
-    }
+    AddPillows(a, rng, id, anchors);
     const float s = a.AlongWall(id);
     const float bed_w = a.info(id).local_box.sizes().x();
     const Rng style = rng.Fork(5);

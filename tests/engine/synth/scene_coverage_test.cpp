@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "engine/io/label_set.h"
 #include "engine/synth/dataset_writer.h"
@@ -136,6 +137,36 @@ TEST(RoomOrderTest, DatasetSceneParamsFollowsTheOrderUnlessATypeIsForced) {
     params.scene.room_type = static_cast<int>(RoomType::kOffice);
     const SceneIdentity id{SceneFolderName(1), 1, 1, SceneSeed(1, 1)};
     EXPECT_EQ(DatasetSceneParams(params, id).room_type, static_cast<int>(RoomType::kOffice));
+}
+
+// Small bedrooms whose walls a door, windows and curtains take leave no wall for a bed (2 of
+// these 100 under generator version 4); since version 5 the bed then stands in the open.
+TEST(BedroomTest, EveryBedroomHasABedAndOnlyCrampedOnesStandItInTheOpen) {
+    CaptureParams params;
+    params.scene.room_type = static_cast<int>(RoomType::kBedroom);
+    const std::optional<int> bed_class = io::ClassIdFromName("bed");
+    ASSERT_TRUE(bed_class.has_value());
+    int free_standing = 0;
+    for (int i = 0; i < 100; ++i) {
+        const SceneIdentity id{SceneFolderName(i), 1, i, SceneSeed(1, i)};
+        const Scene scene = GenerateScene(DatasetSceneParams(params, id), id.scene_seed);
+        int beds = 0;
+        for (const SceneObject& o : scene.objects) {
+            if (o.class_id != *bed_class) continue;
+            ++beds;
+            // A bed against a wall has a corner of its footprint within a few cm of it.
+            const Eigen::Vector2f lo = o.bounds.min().head<2>(), hi = o.bounds.max().head<2>();
+            bool near_wall = false;
+            for (const Eigen::Vector2f& c :
+                 {lo, hi, Eigen::Vector2f(lo.x(), hi.y()), Eigen::Vector2f(hi.x(), lo.y())}) {
+                near_wall = near_wall || !InsideRoom(scene, c, 0.04f);
+            }
+            free_standing += !near_wall;
+        }
+        EXPECT_GE(beds, 1) << "bedroom " << i;
+    }
+    EXPECT_GE(free_standing, 1);
+    EXPECT_LE(free_standing, 5);
 }
 
 }  // namespace
