@@ -21,7 +21,7 @@ std::uint32_t TableWithChairs(SceneAssembler& a, Rng& rng, TableKind kind, Chair
 std::uint32_t DeskWithChair(SceneAssembler& a, Rng& rng, ChairKind chair);
 /// A bed against a wall with pillows (part of it) and nightstands beside it.
 std::uint32_t BedWithNightstands(SceneAssembler& a, Rng& rng, bool single);
-/// A single bed with pillows in the open (0.1 m from the walls), for rooms whose doors,
+/// A single bed with pillows in the open (at least 5 cm from the walls), for rooms whose doors,
 /// windows and curtains leave no wall for one.
 std::uint32_t FreeStandingBed(SceneAssembler& a, Rng& rng);
 /// A sofa against a wall with cushions, a coffee table in front and armchairs beside it.
