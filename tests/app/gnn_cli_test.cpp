@@ -1,10 +1,14 @@
 // The network end to end: `sgfusion train` on a generated scene (a tiny model, a few hundred
 // steps), `sgfusion eval` of the shipped model on a small fixed generated set against bounds,
-// and `sgfusion run` writing the shipped model's predictions into graph.json.
+// `sgfusion run` writing the shipped model's predictions into graph.json, and the shipped
+// model's classes for the large surfaces of the real kitchen sample.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -237,6 +241,39 @@ TEST(GnnCliTest, RunWritesTheShippedModelsPredictions) {
     std::size_t members = 0;
     for (const auto& inst : g.at("instances")) members += inst.at("segments").size();
     EXPECT_EQ(members, static_cast<std::size_t>(predicted));
+}
+
+// The shipped model on real frames: the large surfaces of the 7-Scenes kitchen are cabinet
+// fronts, walls and the floor (docs/RESULTS.md, "Real data", lists them by eye). A model that
+// scores better on generated scenes can still get these wrong: the retrained stage 7 of
+// 2026-12-20 called one cabinet front a wall and every wall patch bed or picture (1 cabinet,
+// 1 wall among the ten largest), so it was not shipped. Stage 6 has 2 cabinets, 4 walls and
+// the floor among them.
+TEST(GnnCliTest, ShippedModelNamesTheLargeSurfacesOfTheRealKitchen) {
+    const fs::path dir = TempDir("real");
+    const Result run =
+        RunSgfusion("run " + sgf::testing::kRealSample + " --out " + dir.string() + " --sync");
+    ASSERT_EQ(run.status, 0) << run.out;
+    const nlohmann::json graph = ReadJson(dir / "graph.json");
+    std::vector<std::pair<int, std::string>> predicted;  // (surfels, class)
+    for (const nlohmann::json& s : graph.at("segments")) {
+        if (!s.contains("class") || s.at("class") == "unknown") continue;
+        predicted.emplace_back(s.at("surfels").get<int>(), s.at("class").get<std::string>());
+    }
+    std::sort(predicted.begin(), predicted.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+    ASSERT_GE(predicted.size(), 10u);
+    int cabinets = 0, walls = 0, floors = 0;
+    for (std::size_t i = 0; i < 10; ++i) {
+        cabinets += predicted[i].second == "cabinet";
+        walls += predicted[i].second == "wall";
+        floors += predicted[i].second == "floor";
+    }
+    EXPECT_EQ(predicted[0].second, "cabinet");
+    EXPECT_GE(cabinets, 2);
+    EXPECT_GE(walls, 3);
+    EXPECT_GE(floors, 1);
+    fs::remove_all(dir);
 }
 
 }  // namespace
