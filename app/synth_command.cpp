@@ -1,6 +1,6 @@
 // `sgfusion synth`: procedural RGB-D sequences with ground truth (docs/DATASET.md).
 //   synth --out DIR --scenes N --seed S [--frames F] [--room TYPE | --room-order balanced|seed]
-//         [--width W --height H] [--clean]
+//         [--width W --height H] [--clean] [--sensor FILE]
 //   synth --stats DIR
 //   synth --contact-sheet DIR --out PNG [--per-scene K] [--max-scenes M]
 #include <fmt/format.h>
@@ -22,6 +22,7 @@
 #include "engine/render/renderer.h"
 #include "engine/synth/contact_sheet.h"
 #include "engine/synth/dataset_writer.h"
+#include "engine/synth/gt_files.h"
 #include "engine/synth/scene.h"
 #include "engine/synth/stats.h"
 
@@ -42,6 +43,7 @@ struct SynthArgs {
     int width = 640;
     int height = 480;
     bool clean = false;
+    std::string sensor_file;
     int per_scene = 3;
     int max_scenes = 4;
 };
@@ -66,7 +68,11 @@ synth::CaptureParams MakeParams(const SynthArgs& args) {
     params.width = args.width;
     params.height = args.height;
     params.trajectory.frames = args.frames;
-    params.sensor.clean = args.clean;
+    if (!args.sensor_file.empty()) {
+        params.sensor =
+            synth::SensorParamsFromJson(io::ReadTextFile(args.sensor_file), args.sensor_file);
+    }
+    params.sensor.clean = params.sensor.clean || args.clean;
     if (!args.room.empty()) {
         synth::RoomType type;
         SGF_ASSERT(synth::ParseRoomType(args.room, &type));  // checked by CLI11
@@ -83,13 +89,13 @@ int RunGenerate(const SynthArgs& args) {
     // and the page faults cost a fifth of the frame time. Keep them on the heap instead.
     mallopt(M_MMAP_THRESHOLD, 256 << 20);
     mallopt(M_TRIM_THRESHOLD, 512 << 20);
+    const synth::CaptureParams params = MakeParams(args);  // reads --sensor before any output
     std::error_code ec;
     fs::create_directories(args.out, ec);
     if (ec || !fs::is_directory(args.out, ec)) {
         throw OutputError(
             args.out, "cannot create output folder" + (ec ? ": " + ec.message() : std::string()));
     }
-    const synth::CaptureParams params = MakeParams(args);
     std::unique_ptr<render::GlContext> context;
     std::unique_ptr<render::Renderer> renderer;
     if (args.frames > 0) {
@@ -183,6 +189,9 @@ void RegisterSynthCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--width", args->width, "image width, pixels")->check(CLI::Range(16, 4096));
     cmd->add_option("--height", args->height, "image height, pixels")->check(CLI::Range(16, 4096));
     cmd->add_flag("--clean", args->clean, "no sensor noise or missing depth");
+    cmd->add_option("--sensor", args->sensor_file,
+                    "sensor model parameters as JSON (keys as in scene.json's sensor_params, "
+                    "docs/DATASET.md; missing keys keep their defaults)");
     auto* stats = cmd->add_option("--stats", args->stats_dir,
                                   "print class and predicate counts of a dataset folder");
     auto* sheet = cmd->add_option("--contact-sheet", args->sheet_dir,

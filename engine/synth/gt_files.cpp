@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/error.h"
 #include "engine/io/label_set.h"
 
 namespace sgf::synth {
@@ -226,6 +227,54 @@ std::string SceneJson(const Scene& scene, const CaptureParams& params,
         {"coverage", CoverageJson(coverage, params.coverage)},
     };
     return j.dump(2) + "\n";
+}
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
+    SensorParams, clean, min_range_m, max_range_m, noise_base_m, noise_quadratic_per_m,
+    noise_offset_m, disparity_step_per_m, grazing_start_deg, grazing_max_deg, edge_jump_m,
+    edge_jump_rel, edge_drop_probability, edge_width_px, dropout_blobs_per_frame,
+    dropout_radius_min_px, dropout_radius_max_px, color_noise_sigma, exposure_sigma_stops,
+    white_balance_sigma, drift_time_s, blur)
+
+SensorParams SensorParamsFromJson(const std::string& text, const std::string& source) {
+    SensorParams p;
+    try {
+        const json j = json::parse(text);
+        if (!j.is_object()) throw InputError(source, std::nullopt, "not a JSON object");
+        const json known = SensorJson(SensorParams{});
+        for (const auto& item : j.items()) {
+            if (!known.contains(item.key())) {
+                throw InputError(source, std::nullopt, "unknown key " + item.key());
+            }
+        }
+        p = j.get<SensorParams>();
+    } catch (const json::exception& e) {
+        throw InputError(source, std::nullopt, e.what());
+    }
+    const auto require = [&](bool ok, const char* rule) {
+        if (!ok) throw InputError(source, std::nullopt, rule);
+    };
+    require(p.min_range_m > 0.0f && p.max_range_m > p.min_range_m,
+            "needs 0 < min_range_m < max_range_m");
+    require(p.noise_base_m >= 0.0f && p.noise_quadratic_per_m >= 0.0f && p.noise_offset_m >= 0.0f &&
+                p.disparity_step_per_m >= 0.0f,
+            "noise and disparity_step_per_m must be at least 0");
+    require(p.grazing_start_deg >= 0.0f && p.grazing_start_deg <= p.grazing_max_deg &&
+                p.grazing_max_deg <= 90.0f,
+            "needs 0 <= grazing_start_deg <= grazing_max_deg <= 90");
+    require(p.edge_jump_m >= 0.0f && p.edge_jump_rel >= 0.0f, "edge_jump_* must be at least 0");
+    require(p.edge_drop_probability >= 0.0f && p.edge_drop_probability <= 1.0f,
+            "edge_drop_probability must be within [0, 1]");
+    require(p.edge_width_px >= 0 && p.edge_width_px <= 32, "edge_width_px must be within [0, 32]");
+    require(p.dropout_blobs_per_frame >= 0.0f && p.dropout_radius_min_px >= 0.0f &&
+                p.dropout_radius_min_px <= p.dropout_radius_max_px,
+            "needs dropout_blobs_per_frame >= 0 and 0 <= dropout_radius_min_px <= "
+            "dropout_radius_max_px");
+    require(p.color_noise_sigma >= 0.0f && p.exposure_sigma_stops >= 0.0f &&
+                p.white_balance_sigma >= 0.0f,
+            "colour noise, exposure and white balance sigmas must be at least 0");
+    require(p.drift_time_s > 0.0f, "drift_time_s must be above 0");
+    return p;
 }
 
 }  // namespace sgf::synth

@@ -27,4 +27,9 @@ std::string SceneJson(const Scene& scene, const CaptureParams& params,
                       const SceneIdentity& identity, const CameraIntrinsics& intrinsics, int frames,
                       const std::vector<ObjectCoverage>& coverage);
 
+/// Sensor parameters from a JSON object with the keys of scene.json's `sensor_params`
+/// (docs/DATASET.md); keys it lacks keep their defaults. Throws InputError naming `source`
+/// for invalid JSON, an unknown key, a wrong type or a value out of range.
+SensorParams SensorParamsFromJson(const std::string& text, const std::string& source);
+
 }  // namespace sgf::synth

@@ -16,6 +16,7 @@
 #include "engine/synth/generate.h"
 #include "engine/synth/scene.h"
 #include "tests/support/cli.h"
+#include "tests/support/fixtures.h"
 
 namespace {
 
@@ -181,6 +182,52 @@ TEST(SynthCliTest, MalformedCoverageInSceneJsonIsNamedInOneLine) {
         EXPECT_EQ(CountLines(r.out), 1) << r.out;
         EXPECT_NE(r.out.find(scene_json.string()), std::string::npos) << r.out;
         EXPECT_NE(r.out.find(reason), std::string::npos) << change << ": " << r.out;
+    }
+}
+
+// `--sensor FILE` sets the sensor model from scene.json's sensor_params keys; a bad file is a
+// one-line error that names it, before any output folder exists.
+TEST(SynthCliTest, SensorFileSetsTheSensorModelAndABadOneIsNamed) {
+    const fs::path root = TempDir("sensor");
+    const std::string good = (root / "sensor.json").string();
+    sgf::test::WriteText(good, R"({"noise_base_m": 0.004, "blur": true, "edge_width_px": 3})");
+    const fs::path out = root / "data";
+    const Result r = RunSgfusion("synth --out " + out.string() + kSmall + " --sensor " + good);
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto scene =
+        nlohmann::json::parse(sgf::io::ReadTextFile((out / "scene_0000" / "scene.json").string()));
+    const auto& sensor = scene.at("sensor_params");
+    EXPECT_DOUBLE_EQ(sensor.at("noise_base_m").get<double>(), 0.004);
+    EXPECT_EQ(sensor.at("blur"), true);
+    EXPECT_EQ(sensor.at("edge_width_px"), 3);
+    EXPECT_DOUBLE_EQ(sensor.at("max_range_m").get<double>(), 4.5);  // not in the file: default
+    EXPECT_EQ(sensor.at("clean"), false);
+    // The same file with --clean: clean wins, the file's other values are kept.
+    const fs::path clean = root / "clean";
+    ASSERT_EQ(
+        RunSgfusion("synth --out " + clean.string() + kSmall + " --sensor " + good + " --clean")
+            .status,
+        0);
+    const auto clean_scene = nlohmann::json::parse(
+        sgf::io::ReadTextFile((clean / "scene_0000" / "scene.json").string()));
+    EXPECT_EQ(clean_scene.at("sensor_params").at("clean"), true);
+    EXPECT_EQ(clean_scene.at("sensor_params").at("blur"), true);
+
+    for (const auto& [text, reason] :
+         {std::pair<std::string, std::string>{R"({"noise_bse_m": 0.1})", "unknown key noise_bse_m"},
+          {R"({"max_range_m": 0.2})", "needs 0 < min_range_m < max_range_m"},
+          {R"({"edge_drop_probability": 1.5})", "edge_drop_probability must be within [0, 1]"},
+          {R"({"blur": "yes"})", "type must be boolean"},
+          {"[1, 2]", "not a JSON object"}}) {
+        const std::string bad = (root / "bad.json").string();
+        sgf::test::WriteText(bad, text);
+        const fs::path none = root / "none";
+        const Result b = RunSgfusion("synth --out " + none.string() + kSmall + " --sensor " + bad);
+        EXPECT_EQ(b.status, 3) << text << ": " << b.out;
+        EXPECT_NE(b.out.find(bad + ": "), std::string::npos) << text << ": " << b.out;
+        EXPECT_NE(b.out.find(reason), std::string::npos) << text << ": " << b.out;
+        EXPECT_EQ(CountLines(b.out), 1) << b.out;
+        EXPECT_FALSE(fs::exists(none)) << text;
     }
 }
 
