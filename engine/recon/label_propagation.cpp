@@ -95,11 +95,7 @@ std::int32_t LabelPropagator::YoungOverlap(int region) const {
             Taken(o.label)) {
             continue;
         }
-        // Most of what the frame sees of the young label lies in this region.
-        if (static_cast<float>(o.pixels) <
-            params_.merge_label_share_min * static_cast<float>(LabelPixels(o.label))) {
-            continue;
-        }
+        if (!MostlyInside(o)) continue;  // most of what the frame sees of it is elsewhere
         if (!best || o.pixels > best->pixels) best = &o;
     }
     return best ? best->label : 0;
@@ -168,21 +164,16 @@ void LabelPropagator::ChooseLabels(int region_count, SurfelMap* map,
         // surfels here move to the region's label as their confidence runs out.
         auto& list = overlaps_[static_cast<std::size_t>(r)];
         const float assoc = static_cast<float>(associated_[static_cast<std::size_t>(r)]);
-        const float share = params_.merge_label_share_min;
         const Overlap* best = nullptr;
         for (const Overlap& o : list) {
             if (o.label == chosen) best = &o;
         }
-        const bool best_inside =
-            static_cast<float>(best->pixels) >= share * static_cast<float>(LabelPixels(chosen));
+        const bool best_inside = MostlyInside(*best);
         for (Overlap& o : list) {
             if (o.label == chosen || o.pixels < params_.overlap_px_min ||
                 static_cast<float>(o.pixels) < params_.merge_ratio_min * assoc)
                 continue;
-            const bool can_vote =
-                best_inside &&
-                static_cast<float>(o.pixels) >= share * static_cast<float>(LabelPixels(o.label));
-            if (!can_vote) continue;
+            if (!best_inside || !MostlyInside(o)) continue;  // the pair cannot vote
             o.merge_candidate = true;
             has_candidates_[static_cast<std::size_t>(r)] = 1;
             votes->emplace_back(chosen, o.label);
@@ -272,6 +263,11 @@ void LabelPropagator::DropFragments(SurfelMap* map, PropagationStats* stats) {
 int LabelPropagator::LabelPixels(std::int32_t label) const {
     const auto l = static_cast<std::size_t>(label);
     return label > 0 && l < label_pixels_.size() ? label_pixels_[l] : 0;
+}
+
+bool LabelPropagator::MostlyInside(const Overlap& o) const {
+    return static_cast<float>(o.pixels) >=
+           params_.merge_label_share_min * static_cast<float>(LabelPixels(o.label));
 }
 
 // In a region shared by several labels, new surfels take the label of the nearest pixel (in

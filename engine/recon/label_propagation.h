@@ -57,6 +57,9 @@ private:
     void SpreadLocalLabels(const Image<int>& regions, const PixelSurfels& pixels,
                            const SurfelMap& map);
     int LabelPixels(std::int32_t label) const;
+    /// True when the region holds at least merge_label_share_min of the pixels this frame shows
+    /// of the overlap's label.
+    bool MostlyInside(const Overlap& o) const;
     bool IsMergeCandidate(int region, std::int32_t label) const;
     std::int32_t Root(std::int32_t label) const;
     void Touch(std::int32_t label);

@@ -12,6 +12,14 @@
 #include "engine/io/label_set.h"
 
 namespace sgf::synth {
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
+    SensorParams, clean, min_range_m, max_range_m, noise_base_m, noise_quadratic_per_m,
+    noise_offset_m, disparity_step_per_m, grazing_start_deg, grazing_max_deg, edge_jump_m,
+    edge_jump_rel, edge_drop_probability, edge_width_px, dropout_blobs_per_frame,
+    dropout_radius_min_px, dropout_radius_max_px, color_noise_sigma, exposure_sigma_stops,
+    white_balance_sigma, drift_time_s, blur)
+
 namespace {
 
 using nlohmann::json;
@@ -67,28 +75,13 @@ json TrajectoryJson(const TrajectoryParams& p) {
             {"obstacle_min_height_m", Num(p.obstacle_min_height_m)}};
 }
 
+// Every field, floats printed as their shortest decimal (Num).
 json SensorJson(const SensorParams& p) {
-    return {{"clean", p.clean},
-            {"min_range_m", Num(p.min_range_m)},
-            {"max_range_m", Num(p.max_range_m)},
-            {"noise_base_m", Num(p.noise_base_m)},
-            {"noise_quadratic_per_m", Num(p.noise_quadratic_per_m)},
-            {"noise_offset_m", Num(p.noise_offset_m)},
-            {"disparity_step_per_m", Num(p.disparity_step_per_m)},
-            {"grazing_start_deg", Num(p.grazing_start_deg)},
-            {"grazing_max_deg", Num(p.grazing_max_deg)},
-            {"edge_jump_m", Num(p.edge_jump_m)},
-            {"edge_jump_rel", Num(p.edge_jump_rel)},
-            {"edge_drop_probability", Num(p.edge_drop_probability)},
-            {"edge_width_px", p.edge_width_px},
-            {"dropout_blobs_per_frame", Num(p.dropout_blobs_per_frame)},
-            {"dropout_radius_min_px", Num(p.dropout_radius_min_px)},
-            {"dropout_radius_max_px", Num(p.dropout_radius_max_px)},
-            {"color_noise_sigma", Num(p.color_noise_sigma)},
-            {"exposure_sigma_stops", Num(p.exposure_sigma_stops)},
-            {"white_balance_sigma", Num(p.white_balance_sigma)},
-            {"drift_time_s", Num(p.drift_time_s)},
-            {"blur", p.blur}};
+    json j = p;
+    for (auto& item : j.items()) {
+        if (item.value().is_number_float()) item.value() = Num(item.value().get<float>());
+    }
+    return j;
 }
 
 json CoverageJson(const std::vector<ObjectCoverage>& coverage, const CoverageParams& p) {
@@ -228,13 +221,6 @@ std::string SceneJson(const Scene& scene, const CaptureParams& params,
     };
     return j.dump(2) + "\n";
 }
-
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
-    SensorParams, clean, min_range_m, max_range_m, noise_base_m, noise_quadratic_per_m,
-    noise_offset_m, disparity_step_per_m, grazing_start_deg, grazing_max_deg, edge_jump_m,
-    edge_jump_rel, edge_drop_probability, edge_width_px, dropout_blobs_per_frame,
-    dropout_radius_min_px, dropout_radius_max_px, color_noise_sigma, exposure_sigma_stops,
-    white_balance_sigma, drift_time_s, blur)
 
 SensorParams SensorParamsFromJson(const std::string& text, const std::string& source) {
     SensorParams p;
