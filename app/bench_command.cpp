@@ -119,13 +119,24 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         count[4].push_back(s.class_predictions + s.predicate_predictions);
         ms[4].push_back(s.heads_ms);
     }
-    // Steady state: the second half of the compared updates.
+    // Steady state: the second half of the compared updates. Per update, full / incremental;
+    // and the cost of all of them, the sum of the full recomputes over that of the updates.
     std::vector<double> ratio, steady;
+    double full_sum = 0.0, update_sum = 0.0, steady_full_sum = 0.0, steady_update_sum = 0.0;
     for (std::size_t k = 0; k < g.full_ms.size(); ++k) {
         if (g.compared_update_ms[k] <= 0.0) continue;
         ratio.push_back(g.full_ms[k] / g.compared_update_ms[k]);
-        if (2 * k >= g.full_ms.size()) steady.push_back(ratio.back());
+        full_sum += g.full_ms[k];
+        update_sum += g.compared_update_ms[k];
+        if (2 * k >= g.full_ms.size()) {
+            steady.push_back(ratio.back());
+            steady_full_sum += g.full_ms[k];
+            steady_update_sum += g.compared_update_ms[k];
+        }
     }
+    const double total_ratio = update_sum > 0.0 ? full_sum / update_sum : 0.0;
+    const double steady_total_ratio =
+        steady_update_sum > 0.0 ? steady_full_sum / steady_update_sum : 0.0;
     static const char* kRows[5] = {"node_features", "edge_features", "gnn_layer_1", "gnn_layer_2",
                                    "predictions"};
     nlohmann::json table = nlohmann::json::object();
@@ -145,6 +156,8 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
                       {"full_median_ms", pipeline::Quantile(g.full_ms, 0.5)},
                       {"full_vs_update_median", pipeline::Quantile(ratio, 0.5)},
                       {"full_vs_update_steady_median", pipeline::Quantile(steady, 0.5)},
+                      {"full_vs_update_total", total_ratio},
+                      {"full_vs_update_steady_total", steady_total_ratio},
                       {"per_update", table},
                       {"thread",
                        {{"frames", g.thread_frames},
@@ -157,13 +170,13 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         "directed edges\n  {:<20} {:>10} {:>9}\n{}"
         "  update total         median {:.2f} ms, p95 {:.2f} ms\n"
         "  full recompute       median {:.2f} ms ({} compared; full / incremental median {:.1f}x,"
-        " steady state {:.1f}x)\n"
+        " steady state {:.1f}x; in total {:.1f}x, steady state {:.1f}x)\n"
         "end to end with the GNN thread: {:.1f} fps ({} frames in {:.1f} s, {} updates)\n",
         g.updates.size(), pipeline::Quantile(nodes, 0.5), pipeline::Quantile(edges, 0.5),
         "per update", "computed", "ms (mean)", rows, pipeline::Quantile(total, 0.5),
         pipeline::Quantile(total, 0.95), pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(),
-        pipeline::Quantile(ratio, 0.5), pipeline::Quantile(steady, 0.5), thread_fps,
-        g.thread_frames, g.thread_wall_s, g.thread_updates);
+        pipeline::Quantile(ratio, 0.5), pipeline::Quantile(steady, 0.5), total_ratio,
+        steady_total_ratio, thread_fps, g.thread_frames, g.thread_wall_s, g.thread_updates);
 }
 
 /// Prediction time over the sequence (the paper's runtime figure).

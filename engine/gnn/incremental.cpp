@@ -42,6 +42,7 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
     out.stats.layer_edges.assign(static_cast<std::size_t>(layers), 0);
     out.stats.layer_ms.assign(static_cast<std::size_t>(layers), 0.0);
     out.stats.layer_edge_terms.assign(static_cast<std::size_t>(layers), 0);
+    out.stats.layer_messages_reused.assign(static_cast<std::size_t>(layers), 0);
     if (in.fed.nodes() > 0) {
         SGF_ASSERT(points_per_node_ == 0 || points_per_node_ == in.fed.points_per_node);
         points_per_node_ = in.fed.points_per_node;
@@ -146,6 +147,7 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
                 s.descriptor.assign(d, d + graph::kEdgeDescriptorSize);
                 s.level.resize(static_cast<std::size_t>(layers) + 1);
                 s.term.resize(static_cast<std::size_t>(layers));
+                s.message.resize(static_cast<std::size_t>(layers));
                 s.level[0].assign(f.Row(i), f.Row(i) + f.dim);
                 changed_edges.insert(keys[i]);
             }
@@ -222,6 +224,7 @@ void IncrementalPredictor::RunLayer(int l, const std::vector<SegmentId>& node_se
                                     const std::vector<SegmentPair>& edge_set,
                                     const std::set<SegmentPair>& fresh, UpdateStats* stats) {
     const auto level = static_cast<std::size_t>(l);
+    const bool per_edge = model_->PerEdgeMessages();
     const auto gather = [&](const std::map<SegmentId, int>& rows) {
         FeatureRows f{model_->config().node_dim, {}};
         for (const auto& [id, row] : rows) {
@@ -267,10 +270,45 @@ void IncrementalPredictor::RunLayer(int l, const std::vector<SegmentId>& node_se
             from.push_back(rows.at(key.first));
             to.push_back(rows.at(key.second));
         }
-        const FeatureRows out = model_->LayerEdgesFromTerm(l, gather(rows), terms, from, to);
+        FeatureRows messages;
+        const FeatureRows out = model_->LayerEdgesFromTerm(l, gather(rows), terms, from, to,
+                                                           per_edge ? &messages : nullptr);
         for (std::size_t k = 0; k < edge_set.size(); ++k) {
-            edges_.at(edge_set[k]).level[level + 1].assign(out.Row(k), out.Row(k) + out.dim);
+            EdgeState& e = edges_.at(edge_set[k]);
+            e.level[level + 1].assign(out.Row(k), out.Row(k) + out.dim);
+            if (per_edge) e.message[level].assign(messages.Row(k), messages.Row(k) + messages.dim);
         }
+    }
+    // Node half from kept messages: the incoming edges outside `edge_set` did not change, nor
+    // did their ends, so their messages are still those of the cache.
+    if (per_edge && !node_set.empty()) {
+        const auto dim = static_cast<std::size_t>(model_->config().node_dim);
+        FeatureRows node{model_->config().node_dim, {}};
+        FeatureRows message{model_->config().node_dim, {}};
+        message.data.assign(node_set.size() * dim, 0.0f);
+        for (std::size_t i = 0; i < node_set.size(); ++i) {
+            const auto& v = nodes_.at(node_set[i]).level[level];
+            node.data.insert(node.data.end(), v.begin(), v.end());
+            const auto in = incoming_.find(node_set[i]);
+            if (in == incoming_.end()) continue;
+            float* m = message.data.data() + i * dim;
+            bool first = true;
+            for (SegmentId from : in->second) {
+                if (!std::binary_search(edge_set.begin(), edge_set.end(),
+                                        SegmentPair{from, node_set[i]})) {
+                    ++stats->layer_messages_reused[level];
+                }
+                const std::vector<float>& e = edges_.at({from, node_set[i]}).message[level];
+                SGF_ASSERT(e.size() == dim);
+                for (std::size_t d = 0; d < dim; ++d) m[d] = first ? e[d] : std::max(m[d], e[d]);
+                first = false;
+            }
+        }
+        const FeatureRows out = model_->LayerNodesFromMessages(l, node, message);
+        for (std::size_t i = 0; i < node_set.size(); ++i) {
+            nodes_.at(node_set[i]).level[level + 1].assign(out.Row(i), out.Row(i) + out.dim);
+        }
+        return;
     }
     // Node half: messages of all incoming edges (new features, now all current in the cache).
     if (!node_set.empty()) {

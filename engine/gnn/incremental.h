@@ -2,8 +2,10 @@
 /// Incremental inference with a per-layer feature cache (the paper's Fig. 3): level-0 features
 /// are computed only for the nodes an update feeds (and the edges touching them or new), each
 /// GNN layer recomputes the set of the level before widened by one hop, and everything else
-/// reuses cached features. Removed nodes and edges drop out of the cache; the nodes they touched
-/// are recomputed from the first GNN layer on. Free of LibTorch: it drives Model's pieces.
+/// reuses cached features, down to each edge's message where the attention allows it
+/// (Model::PerEdgeMessages). Removed nodes and edges drop out of the cache; the nodes they
+/// touched are recomputed from the first GNN layer on. Free of LibTorch: it drives Model's
+/// pieces.
 
 #include <cstdint>
 #include <map>
@@ -42,6 +44,9 @@ struct UpdateStats {
     /// Per GNN layer, edges whose edge-only term (Model::LayerEdgeTerm) was computed; the
     /// other edges of layer_edges reused the cached one.
     std::vector<int> layer_edge_terms;
+    /// Per GNN layer, the incoming messages the node half took from the cache instead of
+    /// computing them (Model::PerEdgeMessages() only): edges outside layer_edges.
+    std::vector<int> layer_messages_reused;
     double node_ms = 0.0;          ///< level-0 node features
     double edge_ms = 0.0;          ///< level-0 edge features
     std::vector<double> layer_ms;  ///< per GNN layer
@@ -95,6 +100,9 @@ private:
         /// Per layer, Model::LayerEdgeTerm of level[l] (empty until computed): an edge whose
         /// own features did not change but an end's did reuses it.
         std::vector<std::vector<float>> term;
+        /// Per layer, the edge's message to its `to` end (Model::PerEdgeMessages() only): a
+        /// node whose incoming edges did not all change takes the maximum with the kept ones.
+        std::vector<std::vector<float>> message;
         std::vector<float> predicate_probs;
     };
     /// Runs GNN layer `l` for `node_set` / `edge_set` (keys into the cache), storing level l+1.

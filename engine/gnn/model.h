@@ -70,13 +70,24 @@ public:
     /// (row indices into `node`) from those terms and the previous level's features of their
     /// ends. Both apply the network's between-layer ReLU to their inputs when `layer` > 0.
     FeatureRows LayerEdgeTerm(int layer, const FeatureRows& edge) const;
+    /// With `messages` (PerEdgeMessages() only), also each edge's message to its `to` end
+    /// from the new features (rows x node_dim), as LayerNodes would compute it.
     FeatureRows LayerEdgesFromTerm(int layer, const FeatureRows& node, const FeatureRows& edge_term,
-                                   const std::vector<int>& from, const std::vector<int>& to) const;
+                                   const std::vector<int>& from, const std::vector<int>& to,
+                                   FeatureRows* messages = nullptr) const;
     /// GNN layer `layer`, node half: the new features of every row of `node` (previous level)
     /// from the messages of the edges `from` -> `to` given with their new features. A row's
     /// result is right only when all its incoming edges are given.
     FeatureRows LayerNodes(int layer, const FeatureRows& node, const FeatureRows& new_edge,
                            const std::vector<int>& from, const std::vector<int>& to) const;
+    /// True when a node's message is the elementwise maximum of messages that each depend on
+    /// one edge and its ends (FAT attention, or none): they can then be kept per edge, and
+    /// LayerNodesFromMessages with their maximum equals LayerNodes.
+    bool PerEdgeMessages() const;
+    /// GNN layer `layer`, node half from each row's maximum incoming message (zero for rows
+    /// without incoming edges), rows x node_dim both.
+    FeatureRows LayerNodesFromMessages(int layer, const FeatureRows& node,
+                                       const FeatureRows& message) const;
     /// Class probabilities (rows x kNumClasses) of last-level node features.
     std::vector<float> ClassProbs(const FeatureRows& node) const;
     /// Predicate probabilities (rows x kNumPredicates) of last-level edge features.

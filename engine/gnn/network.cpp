@@ -92,6 +92,14 @@ public:
     /// edges (their new features). Rows without incoming edges get a zero message.
     torch::Tensor UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
                               const torch::Tensor& from, const torch::Tensor& to);
+    /// True when each edge's message depends on that edge and its two ends alone and the node
+    /// half takes their maximum (FAT, no attention): messages can then be kept per edge.
+    bool PerEdgeMessages() const;
+    /// The message of every edge, [E, Dn] (PerEdgeMessages() only).
+    torch::Tensor EdgeMessages(const torch::Tensor& node, const torch::Tensor& new_edge,
+                               const torch::Tensor& from, const torch::Tensor& to);
+    /// The node half from each row's aggregated (maximum) message, [N, Dn].
+    torch::Tensor UpdateNodesFromMessage(const torch::Tensor& node, const torch::Tensor& message);
 
 private:
     torch::Tensor Messages(const torch::Tensor& node, const torch::Tensor& edge,
@@ -275,25 +283,39 @@ GnnLayerImpl::GnnLayerImpl(const NetworkConfig& c) : c_(c) {
     }
 }
 
+bool GnnLayerImpl::PerEdgeMessages() const {
+    return c_.attention == Attention::kFat || c_.attention == Attention::kNone;
+}
+
+torch::Tensor GnnLayerImpl::EdgeMessages(const torch::Tensor& node, const torch::Tensor& edge,
+                                         const torch::Tensor& from, const torch::Tensor& to) {
+    const std::int64_t e = edge.size(0), h = c_.heads;
+    const std::int64_t dh = c_.node_dim / c_.heads;
+    if (c_.attention == Attention::kFat) {
+        // Query and value are per node: computed once per node, then gathered per edge.
+        const torch::Tensor q = query_->forward(node).index_select(0, to).view({e, h, dh});
+        const torch::Tensor k = key_->forward(edge).view({e, h, dh});
+        const torch::Tensor a = torch::softmax(attention_mlp_->forward(torch::cat({q, k}, -1)), -1);
+        const torch::Tensor v = value_->forward(node).index_select(0, from).view({e, h, dh});
+        return (a * v).view({e, h * dh});
+    }
+    SGF_ASSERT(c_.attention == Attention::kNone);
+    return attention_mlp_->forward(torch::cat({node.index_select(0, from), edge}, -1));
+}
+
+torch::Tensor GnnLayerImpl::UpdateNodesFromMessage(const torch::Tensor& node,
+                                                   const torch::Tensor& message) {
+    return node_mlp_->forward(torch::cat({node, message}, -1));
+}
+
 torch::Tensor GnnLayerImpl::Messages(const torch::Tensor& node, const torch::Tensor& edge,
                                      const torch::Tensor& from, const torch::Tensor& to) {
     const std::int64_t e = edge.size(0), n = node.size(0), h = c_.heads;
     const std::int64_t dh = c_.node_dim / c_.heads;
     switch (c_.attention) {
-        case Attention::kFat: {
-            // Query and value are per node: computed once per node, then gathered per edge.
-            const torch::Tensor q = query_->forward(node).index_select(0, to).view({e, h, dh});
-            const torch::Tensor k = key_->forward(edge).view({e, h, dh});
-            const torch::Tensor a =
-                torch::softmax(attention_mlp_->forward(torch::cat({q, k}, -1)), -1);
-            const torch::Tensor v = value_->forward(node).index_select(0, from).view({e, h, dh});
-            return ScatterMax((a * v).view({e, h * dh}), to, n);
-        }
-        case Attention::kNone: {
-            const torch::Tensor m =
-                attention_mlp_->forward(torch::cat({node.index_select(0, from), edge}, -1));
-            return ScatterMax(m, to, n);
-        }
+        case Attention::kFat:
+        case Attention::kNone:
+            return ScatterMax(EdgeMessages(node, edge, from, to), to, n);
         case Attention::kSdpa: {
             const torch::Tensor src = torch::cat({node.index_select(0, from), edge}, -1);
             const torch::Tensor q = query_->forward(node.index_select(0, to)).view({e, h, dh});
@@ -347,8 +369,7 @@ torch::Tensor GnnLayerImpl::UpdateEdgesFromTerm(const torch::Tensor& node,
 
 torch::Tensor GnnLayerImpl::UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
                                         const torch::Tensor& from, const torch::Tensor& to) {
-    const torch::Tensor message = Messages(node, new_edge, from, to);
-    return node_mlp_->forward(torch::cat({node, message}, -1));
+    return UpdateNodesFromMessage(node, Messages(node, new_edge, from, to));
 }
 
 std::pair<torch::Tensor, torch::Tensor> GnnLayerImpl::forward(const torch::Tensor& node,
@@ -700,7 +721,7 @@ FeatureRows Model::LayerEdgeTerm(int layer, const FeatureRows& edge) const {
 
 FeatureRows Model::LayerEdgesFromTerm(int layer, const FeatureRows& node,
                                       const FeatureRows& edge_term, const std::vector<int>& from,
-                                      const std::vector<int>& to) const {
+                                      const std::vector<int>& to, FeatureRows* messages) const {
     SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
     SGF_ASSERT(from.size() == to.size() && from.size() == edge_term.rows());
     SGF_ASSERT(edge_term.rows() == 0 || edge_term.dim == impl_->config.hidden_dim);
@@ -710,8 +731,29 @@ FeatureRows Model::LayerEdgesFromTerm(int layer, const FeatureRows& node,
     impl_->net->eval();
     torch::Tensor n = ToTensor(node);
     if (layer > 0) n = torch::relu(n);
-    return ToRows(impl_->net->layer(layer)->UpdateEdgesFromTerm(
-        n, ToTensor(edge_term), IndexTensor(from), IndexTensor(to)));
+    GnnLayer& l = impl_->net->layer(layer);
+    const torch::Tensor f = IndexTensor(from), t = IndexTensor(to);
+    const torch::Tensor e = l->UpdateEdgesFromTerm(n, ToTensor(edge_term), f, t);
+    if (messages != nullptr) {
+        SGF_ASSERT(l->PerEdgeMessages());
+        *messages = ToRows(l->EdgeMessages(n, e, f, t));
+    }
+    return ToRows(e);
+}
+
+bool Model::PerEdgeMessages() const { return impl_->net->layer(0)->PerEdgeMessages(); }
+
+FeatureRows Model::LayerNodesFromMessages(int layer, const FeatureRows& node,
+                                          const FeatureRows& message) const {
+    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
+    SGF_ASSERT(node.rows() == message.rows() && PerEdgeMessages());
+    if (node.rows() == 0) return FeatureRows{impl_->config.node_dim, {}};
+    SilenceTorchWarnings();
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    torch::Tensor n = ToTensor(node);
+    if (layer > 0) n = torch::relu(n);
+    return ToRows(impl_->net->layer(layer)->UpdateNodesFromMessage(n, ToTensor(message)));
 }
 
 FeatureRows Model::LayerNodes(int layer, const FeatureRows& node, const FeatureRows& new_edge,

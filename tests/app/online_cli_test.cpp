@@ -161,6 +161,10 @@ TEST(OnlineCliTest, BenchWithTheNetworkComparesUpdatesWithFullRecomputes) {
     EXPECT_GT(gnn.at("updates").get<int>(), 5);
     EXPECT_GT(gnn.at("update_median_ms").get<double>(), 0.0);
     EXPECT_GT(gnn.at("full_median_ms").get<double>(), 0.0);
+    for (const char* key : {"full_vs_update_median", "full_vs_update_steady_median",
+                            "full_vs_update_total", "full_vs_update_steady_total"}) {
+        EXPECT_GT(gnn.at(key).get<double>(), 0.0) << key;
+    }
     for (const char* row :
          {"node_features", "edge_features", "gnn_layer_1", "gnn_layer_2", "predictions"}) {
         ASSERT_TRUE(gnn.at("per_update").contains(row)) << row;

@@ -59,19 +59,23 @@ TEST(PipelineRunnerTest, IncrementalUpdatesEqualAFullRecomputeOfTheSameGraph) {
     // The cache is used: at steady state most updates encode only a few of the nodes, and the
     // first GNN layer touches fewer nodes than the graph has in some update.
     ASSERT_GE(runner.updates().size(), 10u);
-    int partial_encode = 0, partial_layer = 0, reused_terms = 0;
+    int partial_encode = 0, partial_layer = 0, reused_terms = 0, reused_messages = 0;
     for (const GnnUpdateRecord& u : runner.updates()) {
         partial_encode += u.stats.node_features < u.stats.nodes ? 1 : 0;
         partial_layer += u.stats.layer_nodes[0] < u.stats.nodes ? 1 : 0;
         // Layer 2's edges whose own features did not change reuse their cached edge term.
         EXPECT_LE(u.stats.layer_edge_terms[1], u.stats.layer_edges[1]);
         reused_terms += u.stats.layer_edge_terms[1] < u.stats.layer_edges[1] ? 1 : 0;
+        // The first layer's node half takes the messages of unchanged incoming edges from the
+        // cache (the shipped model's FAT attention keeps them per edge).
+        reused_messages += u.stats.layer_messages_reused[0] > 0 ? 1 : 0;
         EXPECT_LE(u.stats.class_predictions, u.stats.nodes);
         EXPECT_LE(u.stats.layer_nodes[0], u.stats.layer_nodes[1]);
     }
     EXPECT_GE(partial_encode, static_cast<int>(runner.updates().size()) / 2);
     EXPECT_GE(partial_layer, 1);
     EXPECT_GE(reused_terms, static_cast<int>(runner.updates().size()) / 2);
+    EXPECT_GE(reused_messages, static_cast<int>(runner.updates().size()) / 2);
     // Every node of the final graph the network sees has a fused, normalised prediction.
     runner.Finish();
     const GraphPredictions p = runner.Predictions();
