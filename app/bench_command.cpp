@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -134,6 +135,15 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
             steady_update_sum += g.compared_update_ms[k];
         }
     }
+    // The graph grows over the sequence: the update median of each third of the updates.
+    std::array<double, 3> thirds{};
+    for (std::size_t i = 0; i < 3; ++i) {
+        const std::size_t n = total.size();
+        thirds[i] = pipeline::Quantile(
+            std::vector<double>(total.begin() + static_cast<std::ptrdiff_t>(i * n / 3),
+                                total.begin() + static_cast<std::ptrdiff_t>((i + 1) * n / 3)),
+            0.5);
+    }
     const double total_ratio = update_sum > 0.0 ? full_sum / update_sum : 0.0;
     const double steady_total_ratio =
         steady_update_sum > 0.0 ? steady_full_sum / steady_update_sum : 0.0;
@@ -153,6 +163,7 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
                       {"graph_edges_median", pipeline::Quantile(edges, 0.5)},
                       {"update_median_ms", pipeline::Quantile(total, 0.5)},
                       {"update_p95_ms", pipeline::Quantile(total, 0.95)},
+                      {"update_ms_thirds", {thirds[0], thirds[1], thirds[2]}},
                       {"full_median_ms", pipeline::Quantile(g.full_ms, 0.5)},
                       {"full_vs_update_median", pipeline::Quantile(ratio, 0.5)},
                       {"full_vs_update_steady_median", pipeline::Quantile(steady, 0.5)},
@@ -168,15 +179,17 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
     *text += fmt::format(
         "network updates (inline, same core): {} updates, graph median {:.0f} nodes / {:.0f} "
         "directed edges\n  {:<20} {:>10} {:>9}\n{}"
-        "  update total         median {:.2f} ms, p95 {:.2f} ms\n"
+        "  update total         median {:.2f} ms, p95 {:.2f} ms (median by thirds {:.2f} / {:.2f} /"
+        " {:.2f} ms)\n"
         "  full recompute       median {:.2f} ms ({} compared; full / incremental median {:.1f}x,"
         " steady state {:.1f}x; in total {:.1f}x, steady state {:.1f}x)\n"
         "end to end with the GNN thread: {:.1f} fps ({} frames in {:.1f} s, {} updates)\n",
         g.updates.size(), pipeline::Quantile(nodes, 0.5), pipeline::Quantile(edges, 0.5),
         "per update", "computed", "ms (mean)", rows, pipeline::Quantile(total, 0.5),
-        pipeline::Quantile(total, 0.95), pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(),
-        pipeline::Quantile(ratio, 0.5), pipeline::Quantile(steady, 0.5), total_ratio,
-        steady_total_ratio, thread_fps, g.thread_frames, g.thread_wall_s, g.thread_updates);
+        pipeline::Quantile(total, 0.95), thirds[0], thirds[1], thirds[2],
+        pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(), pipeline::Quantile(ratio, 0.5),
+        pipeline::Quantile(steady, 0.5), total_ratio, steady_total_ratio, thread_fps,
+        g.thread_frames, g.thread_wall_s, g.thread_updates);
 }
 
 /// Prediction time over the sequence (the paper's runtime figure).

@@ -65,6 +65,9 @@ public:
     torch::Tensor forward(torch::Tensor points);
 
 private:
+    static constexpr std::int64_t kMaxChunk = 32;  ///< nodes per convolution call, at most
+    /// The network on one chunk of nodes.
+    torch::Tensor Chunk(const torch::Tensor& points);
     torch::nn::Conv1d c1_{nullptr}, c2_{nullptr}, c3_{nullptr};
 };
 TORCH_MODULE(PointNet);
@@ -242,11 +245,33 @@ PointNetImpl::PointNetImpl(int in_channels, int out_dim) {
     c3_ = register_module("conv3", torch::nn::Conv1d(torch::nn::Conv1dOptions(128, out_dim, 1)));
 }
 
-torch::Tensor PointNetImpl::forward(torch::Tensor points) {
+torch::Tensor PointNetImpl::Chunk(const torch::Tensor& points) {
     torch::Tensor h = torch::relu(c1_->forward(points));
     h = torch::relu(c2_->forward(h));
     h = c3_->forward(h);
     return std::get<0>(h.max(2));
+}
+
+torch::Tensor PointNetImpl::forward(torch::Tensor points) {
+    // LibTorch's convolution prepares a kernel for every batch size it has not seen before
+    // (about 50-100 ms for 60 nodes of 256 points), and the number of nodes changes all the
+    // time. So the nodes go through in chunks of 32, then the binary digits of the rest (16,
+    // 8, 4, 2, 1): six batch sizes in all, each prepared once per process.
+    const std::int64_t n = points.size(0);
+    if (n <= 1) return Chunk(points);
+    std::vector<torch::Tensor> parts;
+    std::int64_t start = 0;
+    while (n - start >= kMaxChunk) {
+        parts.push_back(Chunk(points.narrow(0, start, kMaxChunk)));
+        start += kMaxChunk;
+    }
+    for (std::int64_t size = kMaxChunk / 2; size >= 1; size /= 2) {
+        if ((n - start) & size) {
+            parts.push_back(Chunk(points.narrow(0, start, size)));
+            start += size;
+        }
+    }
+    return parts.size() == 1 ? parts.front() : torch::cat(parts, 0);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -165,6 +165,8 @@ TEST(OnlineCliTest, BenchWithTheNetworkComparesUpdatesWithFullRecomputes) {
                             "full_vs_update_total", "full_vs_update_steady_total"}) {
         EXPECT_GT(gnn.at(key).get<double>(), 0.0) << key;
     }
+    ASSERT_EQ(gnn.at("update_ms_thirds").size(), 3u);
+    for (const auto& ms : gnn.at("update_ms_thirds")) EXPECT_GT(ms.get<double>(), 0.0);
     for (const char* row :
          {"node_features", "edge_features", "gnn_layer_1", "gnn_layer_2", "predictions"}) {
         ASSERT_TRUE(gnn.at("per_update").contains(row)) << row;

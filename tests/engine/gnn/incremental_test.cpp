@@ -28,7 +28,8 @@ ChainGraph MakeChain(int n, std::uint64_t seed) {
     ChainGraph c{ToyGraph(n, 40, seed), {}};
     for (int a = 0; a < n; ++a) {
         for (int b = 0; b < n; ++b) {
-            if (a != b && std::abs(a - b) <= 2) c.edges.push_back({SegmentId(a + 1), SegmentId(b + 1)});
+            if (a != b && std::abs(a - b) <= 2)
+                c.edges.push_back({SegmentId(a + 1), SegmentId(b + 1)});
         }
     }
     return c;
@@ -64,7 +65,8 @@ UpdateInput Input(const std::vector<SegmentId>& nodes, const std::vector<Segment
         }
         in.edges.push_back(e);
         for (int k = 0; k < graph::kEdgeDescriptorSize; ++k) {
-            const float d = static_cast<float>(e.first.value()) - static_cast<float>(e.second.value());
+            const float d =
+                static_cast<float>(e.first.value()) - static_cast<float>(e.second.value());
             in.descriptors.push_back(k == 0 ? d : 0.1f * static_cast<float>(k));
         }
     }
@@ -146,8 +148,8 @@ TEST_P(IncrementalAttentionTest, UpdatesEqualAFullForwardPassOfTheSameGraph) {
     EXPECT_LE(MaxDifference(predictor.Current(), predictor.Recompute()), 1e-5);
     const UpdateOutput now = predictor.Current();
     EXPECT_TRUE(std::find(now.nodes.begin(), now.nodes.end(), SegmentId(8)) == now.nodes.end());
-    EXPECT_TRUE(std::find(now.edges.begin(), now.edges.end(), SegmentPair{SegmentId(1), SegmentId(2)}) ==
-                now.edges.end());
+    EXPECT_TRUE(std::find(now.edges.begin(), now.edges.end(),
+                          SegmentPair{SegmentId(1), SegmentId(2)}) == now.edges.end());
 }
 
 INSTANTIATE_TEST_SUITE_P(AllAttentions, IncrementalAttentionTest,
