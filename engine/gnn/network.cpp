@@ -766,7 +766,10 @@ FeatureRows Model::LayerEdgesFromTerm(int layer, const FeatureRows& node,
     return ToRows(e);
 }
 
-bool Model::PerEdgeMessages() const { return impl_->net->layer(0)->PerEdgeMessages(); }
+bool Model::PerEdgeMessages() const {
+    return impl_->config.attention == Attention::kFat ||
+           impl_->config.attention == Attention::kNone;
+}
 
 FeatureRows Model::LayerNodesFromMessages(int layer, const FeatureRows& node,
                                           const FeatureRows& message) const {
