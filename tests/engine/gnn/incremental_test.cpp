@@ -9,11 +9,13 @@
 #include <gtest/gtest.h>
 
 #include "tests/engine/gnn/toy_graphs.h"
+#include "tests/support/update_outputs.h"
 
 namespace sgf::gnn {
 namespace {
 
 using graph::SegmentPair;
+using sgf::test::MaxDifference;
 using sgf::testing::TinyConfig;
 using sgf::testing::ToyGraph;
 
@@ -71,18 +73,6 @@ UpdateInput Input(const std::vector<SegmentId>& nodes, const std::vector<Segment
         }
     }
     return in;
-}
-
-double MaxDifference(const UpdateOutput& a, const UpdateOutput& b) {
-    if (a.nodes != b.nodes || a.edges != b.edges) return INFINITY;
-    double d = 0.0;
-    for (std::size_t i = 0; i < a.class_probs.size(); ++i) {
-        d = std::max(d, static_cast<double>(std::abs(a.class_probs[i] - b.class_probs[i])));
-    }
-    for (std::size_t i = 0; i < a.predicate_probs.size(); ++i) {
-        d = std::max(d, static_cast<double>(std::abs(a.predicate_probs[i] - b.predicate_probs[i])));
-    }
-    return d;
 }
 
 class IncrementalAttentionTest : public ::testing::TestWithParam<Attention> {};

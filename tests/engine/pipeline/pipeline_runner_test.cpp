@@ -7,9 +7,12 @@
 #include <numeric>
 
 #include "engine/io/frame_source.h"
+#include "tests/support/update_outputs.h"
 
 namespace sgf::pipeline {
 namespace {
+
+using sgf::test::MaxDifference;
 
 const std::string kSample = std::string(SGF_SHARED_DIR) + "/data/7scenes-redkitchen-50";
 const std::string kModel = std::string(SGF_SOURCE_DIR) + "/assets/models/sgfusion";
@@ -21,22 +24,6 @@ const gnn::Model& ShippedModel() {
         return m;
     }();
     return model;
-}
-
-/// Largest difference between two outputs over the same nodes and edges (infinity when the
-/// node or edge lists differ).
-double MaxDifference(const gnn::UpdateOutput& a, const gnn::UpdateOutput& b) {
-    if (a.nodes != b.nodes || a.edges != b.edges) return INFINITY;
-    if (a.class_probs.size() != b.class_probs.size()) return INFINITY;
-    if (a.predicate_probs.size() != b.predicate_probs.size()) return INFINITY;
-    double d = 0.0;
-    for (std::size_t i = 0; i < a.class_probs.size(); ++i) {
-        d = std::max(d, static_cast<double>(std::abs(a.class_probs[i] - b.class_probs[i])));
-    }
-    for (std::size_t i = 0; i < a.predicate_probs.size(); ++i) {
-        d = std::max(d, static_cast<double>(std::abs(a.predicate_probs[i] - b.predicate_probs[i])));
-    }
-    return d;
 }
 
 TEST(PipelineRunnerTest, IncrementalUpdatesEqualAFullRecomputeOfTheSameGraph) {
