@@ -172,6 +172,31 @@ std::vector<int> SpreadWaypoints(const Grid& g, const ShortestPaths& from_start,
     return chosen;
 }
 
+// The free cell with the largest clearance in the connected free area with the most cells
+// (ties: the lower index), or -1 when no cell is free.
+int RoomiestCellOfLargestArea(const Grid& g) {
+    std::vector<char> seen(static_cast<std::size_t>(g.Size()), 0);
+    int best = -1;
+    long best_cells = 0;
+    for (int i = 0; i < g.Size(); ++i) {
+        if (!g.free[i] || seen[i]) continue;
+        const ShortestPaths area = Dijkstra(g, i);
+        long cells = 0;
+        int roomy = i;
+        for (int q = 0; q < g.Size(); ++q) {
+            if (area.dist[q] == kInf) continue;
+            seen[q] = 1;
+            ++cells;
+            if (g.clearance_m[q] > g.clearance_m[roomy]) roomy = q;
+        }
+        if (cells > best_cells) {
+            best_cells = cells;
+            best = roomy;
+        }
+    }
+    return best;
+}
+
 std::vector<int> CellPath(const ShortestPaths& from, int to) {
     std::vector<int> cells;
     for (int c = to; c >= 0; c = from.parent[c]) cells.push_back(c);
@@ -312,8 +337,23 @@ WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max
     }
     const int start = candidates[static_cast<std::size_t>(
         rng.UniformInt(0, static_cast<int>(candidates.size()) - 1))];
-    const ShortestPaths from_start = Dijkstra(grid, start);
-    const std::vector<int> waypoints = SpreadWaypoints(grid, from_start, start);
+    std::vector<int> waypoints = SpreadWaypoints(grid, Dijkstra(grid, start), start);
+    if (waypoints.size() < 2) {
+        // The start's pocket of free space has no cell 0.8 m away: the camera would only turn
+        // on the spot for the whole scan (generator version 5 and before). Start instead at
+        // the roomiest cell of the largest connected free area, on the first grid (largest
+        // clearance first) where that area has somewhere to walk to.
+        for (float clearance : {c + 0.1f, c, 0.5f * c, 0.05f}) {
+            const Grid g = BuildGrid(scene, params, clearance);
+            const int roomy = RoomiestCellOfLargestArea(g);
+            if (roomy < 0) continue;
+            std::vector<int> spread = SpreadWaypoints(g, Dijkstra(g, roomy), roomy);
+            if (spread.size() < 2) continue;
+            grid = g;
+            waypoints = std::move(spread);
+            break;
+        }
+    }
     const std::vector<int> cells = OrderWalk(grid, waypoints, max_length_m);
     const std::vector<Eigen::Vector2d> control = ControlPoints(grid, cells, max_length_m, 0.4);
     return WalkPath(CatmullRom(control, 20));

@@ -1,0 +1,58 @@
+// The walk's start: a camera whose start falls in a pocket of free space must still walk.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <tuple>
+
+#include "engine/synth/shapes.h"
+#include "engine/synth/trajectory.h"
+
+namespace sgf::synth {
+namespace {
+
+/// A 6 x 3 m room: furniture leaves a corridor 1.5 m wide along one side and, behind a low
+/// shelf across its mouth, a 1.4 x 1.4 m pocket as roomy as the corridor is.
+Scene CorridorAndPocket() {
+    Scene scene;
+    scene.floor_polygon = {{0, 0}, {6, 0}, {6, 3}, {0, 3}};
+    scene.wall_height_m = 2.6f;
+    std::uint32_t id = 1;
+    for (const auto& [lo, hi] :
+         {std::tuple{Eigen::Vector3f(0, 1.5f, 0), Eigen::Vector3f(4.3f, 3, 1)},
+          std::tuple{Eigen::Vector3f(5.7f, 1.5f, 0), Eigen::Vector3f(6, 3, 1)},
+          std::tuple{Eigen::Vector3f(4.3f, 1.5f, 0), Eigen::Vector3f(5.7f, 1.6f, 0.5f)}}) {
+        SceneObject o;
+        o.id = id++;
+        o.class_id = 2;  // cabinet
+        MeshBuilder b(0.1f);
+        b.Box(Eigen::AlignedBox3f(lo, hi), Material{});
+        o.parts.push_back({"body", b.Take(), b.Solids()});
+        o.bounds.extend(Eigen::AlignedBox3f(lo, hi));
+        scene.objects.push_back(std::move(o));
+    }
+    return scene;
+}
+
+TEST(TrajectoryTest, AStartInAPocketOfFreeSpaceStillWalksTheRoom) {
+    const Scene scene = CorridorAndPocket();
+    TrajectoryParams params;
+    params.frames = 300;
+    int in_pocket = 0;
+    for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+        const std::vector<Pose> poses = GenerateTrajectory(scene, params, seed);
+        ASSERT_EQ(poses.size(), 300u);
+        double reach = 0.0;
+        for (const Pose& p : poses) {
+            reach = std::max(reach, (p.translation() - poses.front().translation()).norm());
+        }
+        // 10 s at up to 0.5 m/s: the camera covers a good part of the 5 m corridor.
+        EXPECT_GT(reach, 1.5) << "seed " << seed;
+        const Eigen::Vector3d first = poses.front().translation();
+        in_pocket += first.x() > 4.3 && first.x() < 5.7 && first.y() > 1.6 ? 1 : 0;
+    }
+    // Every walk starts in the corridor, the area with room to walk.
+    EXPECT_EQ(in_pocket, 0);
+}
+
+}  // namespace
+}  // namespace sgf::synth
