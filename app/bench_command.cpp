@@ -136,14 +136,7 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         }
     }
     // The graph grows over the sequence: the update median of each third of the updates.
-    std::array<double, 3> thirds{};
-    for (std::size_t i = 0; i < 3; ++i) {
-        const std::size_t n = total.size();
-        thirds[i] = pipeline::Quantile(
-            std::vector<double>(total.begin() + static_cast<std::ptrdiff_t>(i * n / 3),
-                                total.begin() + static_cast<std::ptrdiff_t>((i + 1) * n / 3)),
-            0.5);
-    }
+    const std::array<double, 3> thirds = pipeline::ThirdMedians(total);
     const double total_ratio = update_sum > 0.0 ? full_sum / update_sum : 0.0;
     const double steady_total_ratio =
         steady_update_sum > 0.0 ? steady_full_sum / steady_update_sum : 0.0;

@@ -50,16 +50,22 @@ StageSummary TimingLog::Summary(std::size_t k) const {
     return {Quantile(v, 0.5), Quantile(v, 0.95)};
 }
 
-std::array<double, 3> TimingLog::ProcessingThirds() const {
+std::array<double, 3> ThirdMedians(const std::vector<double>& values) {
     std::array<double, 3> out{};
-    const std::size_t n = frames_.size();
+    const std::size_t n = values.size();
     for (std::size_t i = 0; i < 3; ++i) {
-        std::vector<double> v;
-        for (std::size_t f = i * n / 3; f < (i + 1) * n / 3; ++f)
-            v.push_back(frames_[f].processing_ms);
-        out[i] = Quantile(v, 0.5);
+        out[i] = Quantile(
+            std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(i * n / 3),
+                                values.begin() + static_cast<std::ptrdiff_t>((i + 1) * n / 3)),
+            0.5);
     }
     return out;
+}
+
+std::array<double, 3> TimingLog::ProcessingThirds() const {
+    std::vector<double> ms;
+    for (const StageTimings& t : frames_) ms.push_back(t.processing_ms);
+    return ThirdMedians(ms);
 }
 
 double TimingLog::TotalProcessingMs() const {

@@ -36,6 +36,9 @@ struct StageSummary {
 /// The q-quantile (q in [0,1]) of `values` with linear interpolation between order statistics
 /// (numpy's default); 0 when empty.
 double Quantile(std::vector<double> values, double q);
+/// Medians of the first, middle and last third of `values` (a third gets the elements
+/// [i n / 3, (i + 1) n / 3)); 0 for an empty third.
+std::array<double, 3> ThirdMedians(const std::vector<double>& values);
 
 /// Per-frame stage times of a run.
 class TimingLog {
