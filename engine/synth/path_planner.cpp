@@ -13,6 +13,7 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kMaxWaypoints = 8;
+constexpr float kWaypointSpacingM = 0.8f;  // least distance between two waypoints
 
 // ---------------------------------------------------------------------------------------------
 // Free-space grid
@@ -149,24 +150,28 @@ ShortestPaths Dijkstra(const Grid& g, int source) {
 }
 
 // Spreads waypoints over the start cell's reachable area: farthest-point sampling, favouring
-// cells with room around them.
+// cells with room around them, among the cells at least kWaypointSpacingM from every waypoint
+// so far. (Up to generator version 6 the roomiest-scoring cell of all was taken and the spread
+// stopped when it lay nearer than the spacing, although cells farther away were left: in
+// furnished rooms, whose far cells are narrow aisles, walks of about a metre in 30 s.)
 std::vector<int> SpreadWaypoints(const Grid& g, const ShortestPaths& from_start, int start) {
     std::vector<int> chosen = {start};
     std::vector<float> nearest(g.Size(), kInf);
     for (int k = 1; k < kMaxWaypoints; ++k) {
         const Eigen::Vector2d last = g.Center(chosen.back());
         int best = -1;
-        double best_score = 0.0;
+        double best_score = -1.0;
         for (int i = 0; i < g.Size(); ++i) {
             if (from_start.dist[i] == kInf) continue;
             nearest[i] = std::min(nearest[i], static_cast<float>((g.Center(i) - last).norm()));
+            if (nearest[i] < kWaypointSpacingM) continue;
             const double score = nearest[i] * std::min(1.0f, g.clearance_m[i] / 0.7f);
             if (score > best_score) {
                 best_score = score;
                 best = i;
             }
         }
-        if (best < 0 || nearest[best] < 0.8f) break;
+        if (best < 0) break;
         chosen.push_back(best);
     }
     return chosen;
@@ -339,9 +344,9 @@ WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max
         rng.UniformInt(0, static_cast<int>(candidates.size()) - 1))];
     std::vector<int> waypoints = SpreadWaypoints(grid, Dijkstra(grid, start), start);
     if (waypoints.size() < 2) {
-        // The start's pocket of free space has no cell 0.8 m away: the camera would only turn
-        // on the spot for the whole scan (generator version 5 and before). Start instead at
-        // the roomiest cell of the largest connected free area, on the first grid (largest
+        // The start's pocket of free space has no cell kWaypointSpacingM away: the camera would
+        // only turn on the spot for the whole scan (generator version 5 and before). Start instead
+        // at the roomiest cell of the largest connected free area, on the first grid (largest
         // clearance first) where that area has somewhere to walk to.
         for (float clearance : {c + 0.1f, c, 0.5f * c, 0.05f}) {
             const Grid g = BuildGrid(scene, params, clearance);

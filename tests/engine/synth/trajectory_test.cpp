@@ -1,9 +1,14 @@
-// The walk's start: a camera whose start falls in a pocket of free space must still walk.
+// The walk: a camera whose start falls in a pocket of free space must still walk, and the
+// waypoints of a furnished room must spread over its free space.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <tuple>
 
+#include "engine/synth/dataset_writer.h"
+#include "engine/synth/random.h"
+#include "engine/synth/scene.h"
 #include "engine/synth/shapes.h"
 #include "engine/synth/trajectory.h"
 
@@ -52,6 +57,40 @@ TEST(TrajectoryTest, AStartInAPocketOfFreeSpaceStillWalksTheRoom) {
     }
     // Every walk starts in the corridor, the area with room to walk.
     EXPECT_EQ(in_pocket, 0);
+}
+
+/// Metres the camera walks over the poses (along the floor).
+double WalkLength(const std::vector<Pose>& poses) {
+    double length = 0.0;
+    for (std::size_t i = 1; i < poses.size(); ++i) {
+        length += (poses[i].translation() - poses[i - 1].translation()).head<2>().norm();
+    }
+    return length;
+}
+
+// The first 24 rooms of `synth --seed 4000 --room-order seed` with the trajectories `synth`
+// gives them. Their far free cells are mostly aisles between furniture, which the waypoint
+// spread scores low for their little room. Up to generator version 6 the spread then stopped as
+// soon as its best-scoring cell lay within 0.8 m of a waypoint, however much of the room was
+// left: 4 of these 24 cameras walked 1.1-1.2 m in 30 s (a bedroom whose L-shaped wing it never
+// saw among them) and 10 under 3 m.
+TEST(TrajectoryTest, WaypointsOfFurnishedRoomsSpreadOverTheirFreeSpace) {
+    CaptureParams params;
+    params.room_order = RoomOrder::kSeed;
+    int short_walks = 0;
+    double shortest = 1e9;
+    for (int i = 0; i < 24; ++i) {
+        const SceneIdentity id{SceneFolderName(i), 4000, i, SceneSeed(4000, i)};
+        const Scene scene = GenerateScene(DatasetSceneParams(params, id), id.scene_seed);
+        const std::vector<Pose> poses =
+            GenerateTrajectory(scene, params.trajectory, Rng(id.scene_seed).Fork(11).NextU64());
+        const double length = WalkLength(poses);
+        shortest = std::min(shortest, length);
+        short_walks += length < 3.0 ? 1 : 0;
+        EXPECT_GT(length, 1.5) << "scene " << i;
+    }
+    std::printf("walks of the 24 rooms: shortest %.1f m, %d under 3 m\n", shortest, short_walks);
+    EXPECT_LE(short_walks, 3);
 }
 
 }  // namespace
