@@ -14,6 +14,7 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kMaxWaypoints = 8;
 constexpr float kWaypointSpacingM = 0.8f;  // least distance between two waypoints
+constexpr float kPassageCost = 3.0f;       // cost per metre of a passage cell (see Grid)
 
 // ---------------------------------------------------------------------------------------------
 // Free-space grid
@@ -25,8 +26,12 @@ struct Grid {
     int nx = 0, ny = 0;
     std::vector<char> free;
     std::vector<float> clearance_m;  // to the nearest blocked cell (free cells only)
+    // Empty, or per cell: free at the grid's margin. The other free cells are passages, free
+    // only at a smaller margin: walked through at kPassageCost, never a start or a waypoint.
+    std::vector<char> roomy;
 
     int Size() const { return nx * ny; }
+    bool Roomy(int i) const { return free[i] && (roomy.empty() || roomy[i]); }
     Eigen::Vector2d Center(int i) const {
         return Eigen::Vector2d(origin.x() + cell * static_cast<float>(i % nx),
                                origin.y() + cell * static_cast<float>(i / nx));
@@ -107,6 +112,24 @@ Grid BuildGrid(const Scene& scene, const TrajectoryParams& params, float clearan
     return g;
 }
 
+// The grid at `margin` with passages: the cells free only at the smaller margin `passage`
+// (none when `passage` >= `margin`). Clearances are those of the `margin` grid (0 in passages).
+Grid BuildWalkGrid(const Scene& scene, const TrajectoryParams& params, float margin,
+                   float passage) {
+    Grid g = BuildGrid(scene, params, margin);
+    if (passage >= margin) return g;
+    const Grid fine = BuildGrid(scene, params, passage);
+    g.roomy = g.free;
+    for (int i = 0; i < g.Size(); ++i) g.free[i] = g.free[i] || fine.free[i];
+    return g;
+}
+
+long RoomyCells(const Grid& g) {
+    long n = 0;
+    for (int i = 0; i < g.Size(); ++i) n += g.Roomy(i) ? 1 : 0;
+    return n;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Shortest paths and waypoints
 // ---------------------------------------------------------------------------------------------
@@ -137,7 +160,8 @@ ShortestPaths Dijkstra(const Grid& g, int source) {
                 if (dx != 0 && dy != 0 && (!g.free[y * g.nx + qx] || !g.free[qy * g.nx + x])) {
                     continue;
                 }
-                const float nd = d + g.cell * (dx != 0 && dy != 0 ? 1.41421356f : 1.0f);
+                const float cost = g.Roomy(i) && g.Roomy(q) ? 1.0f : kPassageCost;
+                const float nd = d + cost * g.cell * (dx != 0 && dy != 0 ? 1.41421356f : 1.0f);
                 if (nd < sp.dist[q]) {
                     sp.dist[q] = nd;
                     sp.parent[q] = i;
@@ -162,7 +186,7 @@ std::vector<int> SpreadWaypoints(const Grid& g, const ShortestPaths& from_start,
         int best = -1;
         double best_score = -1.0;
         for (int i = 0; i < g.Size(); ++i) {
-            if (from_start.dist[i] == kInf) continue;
+            if (from_start.dist[i] == kInf || !g.Roomy(i)) continue;
             nearest[i] = std::min(nearest[i], static_cast<float>((g.Center(i) - last).norm()));
             if (nearest[i] < kWaypointSpacingM) continue;
             const double score = nearest[i] * std::min(1.0f, g.clearance_m[i] / 0.7f);
@@ -177,19 +201,19 @@ std::vector<int> SpreadWaypoints(const Grid& g, const ShortestPaths& from_start,
     return chosen;
 }
 
-// The free cell with the largest clearance in the connected free area with the most cells
-// (ties: the lower index), or -1 when no cell is free.
+// The roomy cell with the largest clearance in the connected free area with the most roomy
+// cells (ties: the lower index), or -1 when no cell is roomy.
 int RoomiestCellOfLargestArea(const Grid& g) {
     std::vector<char> seen(static_cast<std::size_t>(g.Size()), 0);
     int best = -1;
     long best_cells = 0;
     for (int i = 0; i < g.Size(); ++i) {
-        if (!g.free[i] || seen[i]) continue;
+        if (!g.Roomy(i) || seen[i]) continue;
         const ShortestPaths area = Dijkstra(g, i);
         long cells = 0;
         int roomy = i;
         for (int q = 0; q < g.Size(); ++q) {
-            if (area.dist[q] == kInf) continue;
+            if (area.dist[q] == kInf || !g.Roomy(q)) continue;
             seen[q] = 1;
             ++cells;
             if (g.clearance_m[q] > g.clearance_m[roomy]) roomy = q;
@@ -209,8 +233,9 @@ std::vector<int> CellPath(const ShortestPaths& from, int to) {
     return cells;
 }
 
-// Orders waypoints into an open path by cheapest insertion until the walk would exceed the
-// budget; returns the grid cells of the walk.
+// Orders waypoints into an open path by cheapest insertion, in their spread order, leaving out
+// each one whose insertion would take the walk past the budget (up to generator version 6 the
+// first such one ended the walk's planning); returns the grid cells of the walk.
 std::vector<int> OrderWalk(const Grid& g, const std::vector<int>& waypoints, double budget_m) {
     std::vector<ShortestPaths> sp;
     for (int w : waypoints) sp.push_back(Dijkstra(g, w));
@@ -235,7 +260,7 @@ std::vector<int> OrderWalk(const Grid& g, const std::vector<int>& waypoints, dou
                 best_pos = pos;
             }
         }
-        if (order.size() >= 2 && length + best_add > budget_m) break;
+        if (order.size() >= 2 && length + best_add > budget_m) continue;
         order.insert(order.begin() + best_pos, k);
         length += best_add;
     }
@@ -247,7 +272,8 @@ std::vector<int> OrderWalk(const Grid& g, const std::vector<int>& waypoints, dou
     return cells;
 }
 
-// Control points every `step_m` along the cell path, cut at `max_length_m`.
+// Control points every `step_m` along the cell path, cut at `max_length_m`; in passages and
+// next to them every cell, so that the spline does not cut their corners.
 std::vector<Eigen::Vector2d> ControlPoints(const Grid& g, const std::vector<int>& cells,
                                            double max_length_m, double step_m) {
     std::vector<Eigen::Vector2d> points = {g.Center(cells.front())};
@@ -256,7 +282,9 @@ std::vector<Eigen::Vector2d> ControlPoints(const Grid& g, const std::vector<int>
         const double d = (g.Center(cells[i]) - g.Center(cells[i - 1])).norm();
         along += d;
         since_last += d;
-        if (since_last >= step_m || i + 1 == cells.size() || along >= max_length_m) {
+        const bool passage = !g.Roomy(cells[i]) || !g.Roomy(cells[i - 1]) ||
+                             (i + 1 < cells.size() && !g.Roomy(cells[i + 1]));
+        if (passage || since_last >= step_m || i + 1 == cells.size() || along >= max_length_m) {
             points.push_back(g.Center(cells[i]));
             since_last = 0.0;
         }
@@ -319,20 +347,24 @@ std::vector<Eigen::Vector2d> CatmullRom(const std::vector<Eigen::Vector2d>& poin
 WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max_length_m,
                   Rng& rng) {
     SGF_ASSERT(scene.floor_polygon.size() >= 3);
-    // Plan with a margin so the spline's corner cutting and the shake keep the clearance.
+    // Plan with a margin so the spline's corner cutting and the shake keep the clearance. A
+    // passage narrower than that margin, whose cells are still the clearance plus three
+    // standard deviations of the shake from everything, may be walked through (at a cost, and
+    // without cutting its corners) to reach the free space behind it.
     const float c = params.clearance_m;
+    const float passage = c + 3.0f * params.shake_translation_m;  // the shake stays clear
     Grid grid;
     for (float clearance : {c + 0.1f, c, 0.5f * c, 0.05f}) {
-        grid = BuildGrid(scene, params, clearance);
-        if (std::count(grid.free.begin(), grid.free.end(), 1) > 0) break;
+        grid = BuildWalkGrid(scene, params, clearance, std::min(clearance, passage));
+        if (RoomyCells(grid) > 0) break;
     }
     std::vector<int> candidates;
     float best_clearance = 0.0f;
     for (int i = 0; i < grid.Size(); ++i) {
-        if (grid.free[i]) best_clearance = std::max(best_clearance, grid.clearance_m[i]);
+        if (grid.Roomy(i)) best_clearance = std::max(best_clearance, grid.clearance_m[i]);
     }
     for (int i = 0; i < grid.Size(); ++i) {
-        if (grid.free[i] && grid.clearance_m[i] >= 0.5f * best_clearance) candidates.push_back(i);
+        if (grid.Roomy(i) && grid.clearance_m[i] >= 0.5f * best_clearance) candidates.push_back(i);
     }
     if (candidates.empty()) {
         // Nothing free at all: stand at the polygon's vertex mean.
@@ -349,7 +381,7 @@ WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max
         // at the roomiest cell of the largest connected free area, on the first grid (largest
         // clearance first) where that area has somewhere to walk to.
         for (float clearance : {c + 0.1f, c, 0.5f * c, 0.05f}) {
-            const Grid g = BuildGrid(scene, params, clearance);
+            const Grid g = BuildWalkGrid(scene, params, clearance, std::min(clearance, passage));
             const int roomy = RoomiestCellOfLargestArea(g);
             if (roomy < 0) continue;
             std::vector<int> spread = SpreadWaypoints(g, Dijkstra(g, roomy), roomy);

@@ -59,6 +59,39 @@ TEST(TrajectoryTest, AStartInAPocketOfFreeSpaceStillWalksTheRoom) {
     EXPECT_EQ(in_pocket, 0);
 }
 
+// A 6 x 3 m room halved by a cabinet run from one wall that leaves a way 0.75 m wide at the
+// other: narrower than the planning margin allows (0.4 m from each side), wide enough for the
+// clearance and the shake (0.33 m). A camera operator walks through it; up to generator
+// version 6 no walk did, so each scan saw one half of the room.
+TEST(TrajectoryTest, AWalkGoesThroughAPassageNarrowerThanItsMargin) {
+    Scene scene;
+    scene.floor_polygon = {{0, 0}, {6, 0}, {6, 3}, {0, 3}};
+    scene.wall_height_m = 2.6f;
+    SceneObject run;
+    run.id = 1;
+    run.class_id = 2;  // cabinet
+    const Eigen::AlignedBox3f box(Eigen::Vector3f(3.0f, 0, 0), Eigen::Vector3f(3.4f, 2.25f, 2.0f));
+    MeshBuilder b(0.1f);
+    b.Box(box, Material{});
+    run.parts.push_back({"body", b.Take(), b.Solids()});
+    run.bounds = box;
+    scene.objects.push_back(std::move(run));
+    TrajectoryParams params;
+    int both_halves = 0;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+        const std::vector<Pose> poses = GenerateTrajectory(scene, params, seed);
+        bool left = false, right = false;
+        for (const Pose& p : poses) {
+            left = left || p.translation().x() < 2.6;
+            right = right || p.translation().x() > 3.8;
+            EXPECT_TRUE(IsFreePosition(scene, p.translation(), 0.28f))
+                << "seed " << seed << " at " << p.translation().transpose();
+        }
+        both_halves += left && right ? 1 : 0;
+    }
+    EXPECT_GE(both_halves, 10);
+}
+
 /// Metres the camera walks over the poses (along the floor).
 double WalkLength(const std::vector<Pose>& poses) {
     double length = 0.0;
@@ -66,6 +99,24 @@ double WalkLength(const std::vector<Pose>& poses) {
         length += (poses[i].translation() - poses[i - 1].translation()).head<2>().norm();
     }
     return length;
+}
+
+// An empty 12 x 12 m hall is larger than a 30 s walk (budget 0.8 x 0.5 m/s x 29 s = 11.6 m).
+// The waypoints that do not fit are left out, and the nearer ones that still fit are walked.
+// Up to generator version 6 the first waypoint that did not fit ended the planning: the walk
+// went from the start to one far waypoint and stopped there.
+TEST(TrajectoryTest, AWalkLongerThanTheBudgetStillUsesTheBudget) {
+    Scene scene;
+    scene.floor_polygon = {{0, 0}, {12, 0}, {12, 12}, {0, 12}};
+    scene.wall_height_m = 3.0f;
+    const TrajectoryParams params;
+    const double budget = 0.8 * params.max_speed_mps * (params.frames / params.fps - 1.0);
+    double shortest = 1e9;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+        shortest = std::min(shortest, WalkLength(GenerateTrajectory(scene, params, seed)));
+    }
+    std::printf("hall walks: shortest %.1f m of a budget of %.1f m\n", shortest, budget);
+    EXPECT_GT(shortest, 0.8 * budget);
 }
 
 // The first 24 rooms of `synth --seed 4000 --room-order seed` with the trajectories `synth`
@@ -85,6 +136,11 @@ TEST(TrajectoryTest, WaypointsOfFurnishedRoomsSpreadOverTheirFreeSpace) {
         const std::vector<Pose> poses =
             GenerateTrajectory(scene, params.trajectory, Rng(id.scene_seed).Fork(11).NextU64());
         const double length = WalkLength(poses);
+        // Passages narrower than the planning margin still keep the camera clear of the walls
+        // and of every object's box.
+        int close = 0;
+        for (const Pose& p : poses) close += IsFreePosition(scene, p.translation(), 0.28f) ? 0 : 1;
+        EXPECT_EQ(close, 0) << "scene " << i;
         shortest = std::min(shortest, length);
         short_walks += length < 3.0 ? 1 : 0;
         EXPECT_GT(length, 1.5) << "scene " << i;
