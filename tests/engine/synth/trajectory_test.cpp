@@ -1,5 +1,6 @@
-// The walk: a camera whose start falls in a pocket of free space must still walk, and the
-// waypoints of a furnished room must spread over its free space.
+// The walk: a camera whose start falls in a pocket of free space must still walk; it goes
+// through passages a person would take, uses its budget in a room larger than the walk, and
+// spreads its waypoints over the free space of furnished rooms.
 #include <gtest/gtest.h>
 
 #include <algorithm>
