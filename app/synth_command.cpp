@@ -8,11 +8,15 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "app/command.h"
 #include "app/frame_progress.h"
@@ -109,6 +113,7 @@ int RunGenerate(const SynthArgs& args) {
     long long frames = 0;
     double frame_seconds = 0.0, reach_seconds = 0.0, coverage_sum = 0.0;
     int objects = 0, below_half = 0;
+    std::vector<std::pair<double, std::string>> walks;  // metres, scene
     for (int i = 0; i < args.scenes; ++i) {
         const std::string name = synth::SceneFolderName(i);
         const std::string folder = (fs::path(args.out) / name).string();
@@ -132,6 +137,7 @@ int RunGenerate(const SynthArgs& args) {
         frame_seconds += result.frame_seconds;
         reach_seconds += result.reach_seconds;
         coverage_sum += synth::MeanCoverage(result.coverage);
+        if (result.frames > 0) walks.emplace_back(result.walk_length_m, name);
         for (const synth::ObjectCoverage& c : result.coverage) {
             ++objects;
             below_half += c.Fraction() < synth::kPoorCoverage;
@@ -153,6 +159,14 @@ int RunGenerate(const SynthArgs& args) {
         std::cout << fmt::format(
             "objects below half coverage: {} of {} (synth --stats {} lists the lowest)\n",
             below_half, objects, args.out);
+    }
+    if (!walks.empty()) {
+        // A walk that stalls leaves most of its room unseen (docs/DATASET.md, "The walk of
+        // generator version 7"): the shortest walk is worth a look.
+        std::sort(walks.begin(), walks.end());
+        std::cout << fmt::format("camera walks: shortest {:.1f} m ({}), median {:.1f} m\n",
+                                 walks.front().first, walks.front().second,
+                                 walks[walks.size() / 2].first);
     }
     return 0;
 }

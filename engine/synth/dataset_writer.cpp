@@ -201,6 +201,7 @@ SceneWriteResult WriteSceneFolder(const Scene& scene, const CaptureParams& param
         const auto start = std::chrono::steady_clock::now();
         result.poses = GenerateTrajectory(scene, params.trajectory,
                                           Rng(identity.scene_seed).Fork(11).NextU64());
+        result.walk_length_m = WalkLength(result.poses);
         result.coverage = WriteFrames(scene, params, identity, tmp, result.poses, std::move(lit),
                                       *renderer, progress, &result.reach_seconds);
         result.frames = static_cast<int>(result.poses.size());
@@ -209,7 +210,8 @@ SceneWriteResult WriteSceneFolder(const Scene& scene, const CaptureParams& param
             result.reach_seconds;
     }
     io::WriteFileAtomic((tmp / "scene.json").string(),
-                        SceneJson(scene, params, identity, k, result.frames, result.coverage));
+                        SceneJson(scene, params, identity, k, result.frames, result.walk_length_m,
+                                  result.coverage));
     fs::rename(tmp, final_path, ec);
     if (ec) throw OutputError(final_path.string(), "cannot rename finished scene: " + ec.message());
     return result;

@@ -55,6 +55,7 @@ struct SceneWriteResult {
     std::vector<ObjectCoverage> coverage;  ///< empty without frames
     double frame_seconds = 0.0;            ///< wall time of the frame loop (render to files), s
     double reach_seconds = 0.0;            ///< wall time of the coverage's reachable-view pass, s
+    double walk_length_m = 0.0;            ///< WalkLength(poses), as in scene.json
 };
 
 /// Called after each written frame with (frames done, frames total).

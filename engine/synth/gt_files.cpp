@@ -180,7 +180,7 @@ std::string RelationshipsJson(const Scene& scene, const std::string& scan) {
 
 std::string SceneJson(const Scene& scene, const CaptureParams& params,
                       const SceneIdentity& identity, const CameraIntrinsics& k, int frames,
-                      const std::vector<ObjectCoverage>& coverage) {
+                      double walk_length_m, const std::vector<ObjectCoverage>& coverage) {
     json polygon = json::array();
     for (const Eigen::Vector2f& p : scene.floor_polygon)
         polygon.push_back({Num(p.x()), Num(p.y())});
@@ -206,6 +206,7 @@ std::string SceneJson(const Scene& scene, const CaptureParams& params,
         {"lights", lights},
         {"frames", frames},
         {"fps", params.trajectory.fps},
+        {"walk_length_m", Num(static_cast<float>(walk_length_m))},
         {"width", params.width},
         {"height", params.height},
         {"intrinsics", {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}}},

@@ -131,6 +131,14 @@ void MaxFrameStep(const std::vector<Pose>& poses, double* translation_m, double*
     }
 }
 
+double WalkLength(const std::vector<Pose>& poses) {
+    double length = 0.0;
+    for (std::size_t i = 1; i < poses.size(); ++i) {
+        length += (poses[i].translation() - poses[i - 1].translation()).head<2>().norm();
+    }
+    return length;
+}
+
 namespace {
 
 // Camera positions: the planned walk, eased in and out, at a slowly swaying height.

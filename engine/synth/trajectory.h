@@ -53,4 +53,7 @@ float DistanceToPolygonEdges(const std::vector<Eigen::Vector2f>& polygon, const 
 /// The largest frame-to-frame translation (metres) and rotation (degrees) of `poses`.
 void MaxFrameStep(const std::vector<Pose>& poses, double* translation_m, double* rotation_deg);
 
+/// Metres the camera walks over `poses`, along the floor (the horizontal path, shake included).
+double WalkLength(const std::vector<Pose>& poses);
+
 }  // namespace sgf::synth

@@ -2,6 +2,7 @@
 // skip finished scenes and give identical files, stats and the contact sheet read the output,
 // and bad arguments and unwritable outputs give one-line errors with documented statuses.
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -51,6 +52,36 @@ TEST(SynthCliTest, WritesASceneThatInfoReads) {
     EXPECT_NE(info.out.find("format:            synthetic"), std::string::npos) << info.out;
     EXPECT_NE(info.out.find("frames:            5"), std::string::npos) << info.out;
     EXPECT_NE(info.out.find("depth size:        160x120"), std::string::npos) << info.out;
+}
+
+// scene.json's walk_length_m is the horizontal path of the written poses, and synth prints the
+// shortest walk (a stalled walk leaves most of the room unseen).
+TEST(SynthCliTest, SceneJsonRecordsTheWalkOfItsPoses) {
+    const fs::path out = TempDir("walk") / "data";
+    const Result r = RunSgfusion("synth --out " + out.string() +
+                                 " --scenes 1 --seed 3 --frames 90 --width 64 --height 48");
+    ASSERT_EQ(r.status, 0) << r.out;
+    const fs::path scene = out / "scene_0000";
+    double walked = 0.0;
+    std::array<double, 2> last{};
+    for (int i = 0; i < 90; ++i) {
+        std::FILE* f = std::fopen((scene / "pose" / (std::to_string(i) + ".txt")).c_str(), "r");
+        ASSERT_NE(f, nullptr);
+        std::array<double, 16> m{};
+        for (double& v : m) ASSERT_EQ(std::fscanf(f, "%lf", &v), 1);
+        std::fclose(f);
+        if (i > 0) walked += std::hypot(m[3] - last[0], m[7] - last[1]);
+        last = {m[3], m[7]};
+    }
+    const nlohmann::json j =
+        nlohmann::json::parse(sgf::io::ReadTextFile((scene / "scene.json").string()));
+    const double recorded = j.at("walk_length_m").get<double>();
+    // 3 s at up to 0.5 m/s with a 1 s ease at each end: a few decimetres at least.
+    EXPECT_GT(walked, 0.3);
+    EXPECT_NEAR(recorded, walked, 1e-4 * walked + 1e-6);
+    char line[64];
+    std::snprintf(line, sizeof(line), "camera walks: shortest %.1f m (scene_0000)", recorded);
+    EXPECT_NE(r.out.find(line), std::string::npos) << r.out;
 }
 
 TEST(SynthCliTest, RerunsSkipFinishedScenesAndAreByteIdentical) {

@@ -93,15 +93,6 @@ TEST(TrajectoryTest, AWalkGoesThroughAPassageNarrowerThanItsMargin) {
     EXPECT_GE(both_halves, 10);
 }
 
-/// Metres the camera walks over the poses (along the floor).
-double WalkLength(const std::vector<Pose>& poses) {
-    double length = 0.0;
-    for (std::size_t i = 1; i < poses.size(); ++i) {
-        length += (poses[i].translation() - poses[i - 1].translation()).head<2>().norm();
-    }
-    return length;
-}
-
 // An empty 12 x 12 m hall is larger than a 30 s walk (budget 0.8 x 0.5 m/s x 29 s = 11.6 m).
 // The waypoints that do not fit are left out, and the nearer ones that still fit are walked.
 // Up to generator version 6 the first waypoint that did not fit ended the planning: the walk
