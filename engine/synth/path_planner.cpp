@@ -1,9 +1,11 @@
 #include "engine/synth/path_planner.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <queue>
 
 #include "engine/io/label_set.h"
@@ -118,9 +120,11 @@ Grid BuildWalkGrid(const Scene& scene, const TrajectoryParams& params, float mar
                    float passage) {
     Grid g = BuildGrid(scene, params, margin);
     if (passage >= margin) return g;
-    const Grid fine = BuildGrid(scene, params, passage);
     g.roomy = g.free;
-    for (int i = 0; i < g.Size(); ++i) g.free[i] = g.free[i] || fine.free[i];
+    for (int i = 0; i < g.Size(); ++i) {
+        if (!g.free[i])
+            g.free[i] = BlockedAt(scene, params, g.Center(i).cast<float>(), passage) ? 0 : 1;
+    }
     return g;
 }
 
@@ -353,9 +357,18 @@ WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max
     // without cutting its corners) to reach the free space behind it.
     const float c = params.clearance_m;
     const float passage = c + 3.0f * params.shake_translation_m;  // the shake stays clear
+    // Margins from the largest down, for crowded rooms; each grid built once, when first asked.
+    const std::array<float, 4> margins = {c + 0.1f, c, 0.5f * c, 0.05f};
+    std::array<std::optional<Grid>, 4> grids;
+    auto walk_grid = [&](std::size_t k) -> const Grid& {
+        if (!grids[k]) {
+            grids[k] = BuildWalkGrid(scene, params, margins[k], std::min(margins[k], passage));
+        }
+        return *grids[k];
+    };
     Grid grid;
-    for (float clearance : {c + 0.1f, c, 0.5f * c, 0.05f}) {
-        grid = BuildWalkGrid(scene, params, clearance, std::min(clearance, passage));
+    for (std::size_t k = 0; k < margins.size(); ++k) {
+        grid = walk_grid(k);
         if (RoomyCells(grid) > 0) break;
     }
     std::vector<int> candidates;
@@ -380,8 +393,8 @@ WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max
         // only turn on the spot for the whole scan (generator version 5 and before). Start instead
         // at the roomiest cell of the largest connected free area, on the first grid (largest
         // clearance first) where that area has somewhere to walk to.
-        for (float clearance : {c + 0.1f, c, 0.5f * c, 0.05f}) {
-            const Grid g = BuildWalkGrid(scene, params, clearance, std::min(clearance, passage));
+        for (std::size_t k = 0; k < margins.size(); ++k) {
+            const Grid& g = walk_grid(k);
             const int roomy = RoomiestCellOfLargestArea(g);
             if (roomy < 0) continue;
             std::vector<int> spread = SpreadWaypoints(g, Dijkstra(g, roomy), roomy);

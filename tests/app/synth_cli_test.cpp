@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/image_io.h"
+#include "engine/io/text_parse.h"
 #include "engine/synth/dataset_writer.h"
 #include "engine/synth/generate.h"
 #include "engine/synth/scene.h"
@@ -65,13 +66,10 @@ TEST(SynthCliTest, SceneJsonRecordsTheWalkOfItsPoses) {
     double walked = 0.0;
     std::array<double, 2> last{};
     for (int i = 0; i < 90; ++i) {
-        std::FILE* f = std::fopen((scene / "pose" / (std::to_string(i) + ".txt")).c_str(), "r");
-        ASSERT_NE(f, nullptr);
-        std::array<double, 16> m{};
-        for (double& v : m) ASSERT_EQ(std::fscanf(f, "%lf", &v), 1);
-        std::fclose(f);
-        if (i > 0) walked += std::hypot(m[3] - last[0], m[7] - last[1]);
-        last = {m[3], m[7]};
+        const Eigen::Matrix4d m =
+            sgf::io::ReadMatrix4((scene / "pose" / (std::to_string(i) + ".txt")).string());
+        if (i > 0) walked += std::hypot(m(0, 3) - last[0], m(1, 3) - last[1]);
+        last = {m(0, 3), m(1, 3)};
     }
     const nlohmann::json j =
         nlohmann::json::parse(sgf::io::ReadTextFile((scene / "scene.json").string()));
