@@ -15,9 +15,18 @@ namespace {
 using graph::GraphSample;
 
 /// Rank (0 = best) of entry `k` in `row` of length n (ties count in its favour).
+/// Rank of entry k in `row` (0 = first). Ties go to the lower index, as a stable sort orders
+/// them, so two equal entries never share a rank. A flat row ranks nothing: every entry gets n.
+/// True when every entry of `row` is the same: no ranking at all, as the uniform class row and the
+/// all-zero predicate row of a node or edge that was never predicted.
+bool Flat(const float* row, int n) {
+    return std::all_of(row, row + n, [&](float v) { return v == row[0]; });
+}
+
 int RankOf(const float* row, int n, int k) {
+    if (Flat(row, n)) return n;
     int rank = 0;
-    for (int j = 0; j < n; ++j) rank += row[j] > row[k];
+    for (int j = 0; j < n; ++j) rank += row[j] > row[k] || (j < k && row[j] == row[k]);
     return rank;
 }
 
@@ -122,7 +131,10 @@ GraphMetricCounts ScoreGraph(const GraphSample& s, const gnn::Prediction& p,
             c.predicate_r1 += rank < 1;
             c.predicate_r2 += rank < 2;
             const int gt = (s.node_class[from] * K + s.node_class[to]) * P + k;
-            const int trank = RankOf(triplet.data(), K * K * P, gt);
+            // A triplet with an end or the edge unpredicted is missed, whatever the others say.
+            const int trank = Flat(cf, K) || Flat(ct, K) || Flat(pr, P)
+                                  ? K * K * P
+                                  : RankOf(triplet.data(), K * K * P, gt);
             ++c.triplets;
             c.triplet_r1 += trank < 1;
             c.triplet_r3 += trank < 3;

@@ -107,6 +107,49 @@ TEST(GraphMetricsTest, WrongClassesLowerRecallAndIoU) {
     EXPECT_LT(m.relationship_r1, 1.0);
 }
 
+// A node or edge the network never predicted (the uniform class row and all-zero predicate
+// row that eval's online modes give it) is a miss, not a tie that counts as a hit.
+TEST(GraphMetricsTest, UnpredictedNodesAndEdgesScoreNoHits) {
+    const graph::GraphSample g = Scene();
+    gnn::Prediction p = Perfect(g, 0.9f);
+    std::fill_n(&p.class_probs[0], io::kNumClasses, 1.0f / io::kNumClasses);
+    std::size_t edge = 0;  // an edge between the chair's two segments: same part
+    while (g.edge_from[edge] >= 2 || g.edge_to[edge] >= 2) ++edge;
+    std::fill_n(&p.predicate_probs[edge * io::kNumPredicates], io::kNumPredicates, 0.0f);
+    const GraphMetrics m = Finish(ScoreGraph(g, p));
+    EXPECT_NEAR(m.object_r1, 2.0 / 3.0, 1e-9);
+    EXPECT_NEAR(m.object_r3, 2.0 / 3.0, 1e-9);
+    const auto pairs = static_cast<double>(m.predicate_pairs);
+    EXPECT_NEAR(m.predicate_r1, (pairs - 1.0) / pairs, 1e-9);
+    EXPECT_NEAR(m.predicate_r2, (pairs - 1.0) / pairs, 1e-9);
+    // Every triplet with node 0 at an end, and the unpredicted edge's, is missed.
+    std::size_t hit = 0;
+    for (std::size_t e = 0; e < g.edges(); ++e) {
+        const bool labelled = std::any_of(&g.edge_predicates[e * io::kNumPredicates],
+                                          &g.edge_predicates[(e + 1) * io::kNumPredicates],
+                                          [](std::uint8_t v) { return v != 0; });
+        hit += labelled && e != edge && g.edge_from[e] != 0 && g.edge_to[e] != 0;
+    }
+    EXPECT_NEAR(m.relationship_r1, static_cast<double>(hit) / static_cast<double>(m.triplets),
+                1e-9);
+    EXPECT_LT(m.relationship_r1, 1.0);
+}
+
+// Equal scores share no rank: with two ground-truth predicates on one edge at the same
+// probability, only one of them is first.
+TEST(GraphMetricsTest, TiedPredicatesShareNoRank) {
+    graph::GraphSample g = Scene();
+    gnn::Prediction p = Perfect(g, 0.9f);
+    std::size_t edge = 0;  // chair -> floor: standing on, now also supported by
+    while (g.edge_from[edge] >= 2 || g.edge_to[edge] != 2) ++edge;
+    g.edge_predicates[edge * io::kNumPredicates + io::kSupportedBy] = 1;
+    p.predicate_probs[edge * io::kNumPredicates + io::kSupportedBy] = 0.9f;
+    const GraphMetrics m = Finish(ScoreGraph(g, p));
+    const auto pairs = static_cast<double>(m.predicate_pairs);
+    EXPECT_NEAR(m.predicate_r1, (pairs - 1.0) / pairs, 1e-9);
+    EXPECT_DOUBLE_EQ(m.predicate_r2, 1.0);
+}
+
 TEST(GraphMetricsTest, CountsAccumulateOverScenes) {
     const graph::GraphSample g = Scene();
     GraphMetricCounts all;
