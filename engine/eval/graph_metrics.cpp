@@ -14,15 +14,15 @@ namespace {
 
 using graph::GraphSample;
 
-/// Rank (0 = best) of entry `k` in `row` of length n (ties count in its favour).
-/// Rank of entry k in `row` (0 = first). Ties go to the lower index, as a stable sort orders
-/// them, so two equal entries never share a rank. A flat row ranks nothing: every entry gets n.
 /// True when every entry of `row` is the same: no ranking at all, as the uniform class row and the
 /// all-zero predicate row of a node or edge that was never predicted.
 bool Flat(const float* row, int n) {
     return std::all_of(row, row + n, [&](float v) { return v == row[0]; });
 }
 
+/// Rank (0 = best) of entry `k` in `row` of length n. Ties go to the lower index, as a stable
+/// sort orders them, so two equal entries never share a rank. A flat row ranks nothing: every
+/// entry gets n.
 int RankOf(const float* row, int n, int k) {
     if (Flat(row, n)) return n;
     int rank = 0;
