@@ -117,7 +117,9 @@ GraphMetricCounts ScoreGraph(const GraphSample& s, const gnn::Prediction& p,
         if (!any) continue;
         const float* cf = p.ClassRow(from);
         const float* ct = p.ClassRow(to);
-        for (int a = 0; a < K; ++a) {
+        // A triplet with an end or the edge unpredicted is missed, whatever the others say.
+        const bool unpredicted = Flat(cf, K) || Flat(ct, K) || Flat(pr, P);
+        for (int a = 0; a < K && !unpredicted; ++a) {
             for (int b = 0; b < K; ++b) {
                 for (int k = 0; k < P; ++k) {
                     triplet[static_cast<std::size_t>((a * K + b) * P + k)] = cf[a] * ct[b] * pr[k];
@@ -131,10 +133,7 @@ GraphMetricCounts ScoreGraph(const GraphSample& s, const gnn::Prediction& p,
             c.predicate_r1 += rank < 1;
             c.predicate_r2 += rank < 2;
             const int gt = (s.node_class[from] * K + s.node_class[to]) * P + k;
-            // A triplet with an end or the edge unpredicted is missed, whatever the others say.
-            const int trank = Flat(cf, K) || Flat(ct, K) || Flat(pr, P)
-                                  ? K * K * P
-                                  : RankOf(triplet.data(), K * K * P, gt);
+            const int trank = unpredicted ? K * K * P : RankOf(triplet.data(), K * K * P, gt);
             ++c.triplets;
             c.triplet_r1 += trank < 1;
             c.triplet_r3 += trank < 3;
