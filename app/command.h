@@ -7,6 +7,7 @@
 
 #include "engine/gnn/model.h"
 #include "engine/graph/fusion.h"
+#include "engine/graph/instances.h"
 #include "engine/io/frame_source.h"
 #include "engine/pipeline/pipeline_params.h"
 
@@ -60,6 +61,9 @@ struct FusionOptions {
 
 /// Adds --fusion-weight and --fusion-cap; returns the --fusion-cap option (for excludes()).
 CLI::Option* AddFusionOptions(CLI::App& command, FusionOptions& options);
+
+/// Adds --instances average|components (how `same part` edges join segments into instances).
+CLI::Option* AddInstanceOption(CLI::App& command, graph::InstanceRule& rule);
 
 /// Adds the options every sequence-reading command shares (stride, range, depth limits).
 void AddSourceOptions(CLI::App& command, io::SourceOptions& options);

@@ -168,6 +168,7 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
         online.sync = true;
         online.fusion.enabled = fusion;
         args.fusion.ApplyTo(&online.fusion);
+        online.instance_rule = args.metric.instance_rule;
         const pipeline::OnlineSceneResult r =
             pipeline::RunOnlineScene(scene, args.params, model, online);
         if (want(mode)) add(mode, eval::ScoreGraph(r.sample, r.prediction, args.metric));
@@ -223,11 +224,14 @@ int RunGraphEval(const EvalArgs& args) {
         std::cout << "wrote " << confusion << " (mode " << mode << ")\n";
     }
     if (!args.json_path.empty()) {
-        const nlohmann::json j = {{"model", model.id()},
-                                  {"data", args.data},
-                                  {"edge_keep", args.edge_keep},
-                                  {"modes", modes},
-                                  {"scenes", scores.per_scene}};
+        const nlohmann::json j = {
+            {"model", model.id()},
+            {"data", args.data},
+            {"edge_keep", args.edge_keep},
+            {"instance_rule", graph::InstanceRuleName(args.metric.instance_rule)},
+            {"same_part_threshold", args.metric.same_part_threshold},
+            {"modes", modes},
+            {"scenes", scores.per_scene}};
         io::WriteFileAtomic(args.json_path, j.dump(2) + "\n");
     }
     return 0;
@@ -276,9 +280,12 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
                     "keep this share of neighbour edges (the paper's 50% ablation)")
         ->check(CLI::Range(0.01, 1.0));
     AddParamsOption(*cmd, args->pipeline);
-    cmd->add_option("--same-part-threshold", args->metric.same_part_threshold,
-                    "instances: a same part edge joins its ends at this probability (default 0.5)")
+    cmd->add_option(
+           "--same-part-threshold", args->metric.same_part_threshold,
+           "instances: the probability (--instances components) or mean probability (average) "
+           "of same part that a join needs (default 0.5)")
         ->check(CLI::Range(0.0, 1.0));
+    AddInstanceOption(*cmd, args->metric.instance_rule);
     cmd->add_option("--modes", args->modes,
                     "modes to score: full incremental incremental_no_fusion "
                     "incremental_no_same_part oracle (default: the first three; oracle: ground-"

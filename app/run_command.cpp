@@ -36,6 +36,7 @@ struct RunArgs {
     bool sync = false;
     bool no_fusion = false;
     FusionOptions fusion;
+    graph::InstanceRule instances = graph::InstanceRule::kAverageLinkage;
     bool history = false;
     int graph_every = 0;
     std::string frame_log;  // --frame-log CSV (app/frame_log.h)
@@ -83,6 +84,7 @@ int RunRun(const RunArgs& args) {
     online.sync = args.sync;
     online.fusion.enabled = !args.no_fusion;
     args.fusion.ApplyTo(&online.fusion);
+    online.instance_rule = args.instances;
     online.history = args.history;
     pipeline::PipelineRunner runner(params, model ? &*model : nullptr, online);
     const pipeline::Pipeline& pipe = runner.pipeline();
@@ -163,6 +165,7 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
                   "keep only each node's and edge's latest prediction (no running average)")
         ->excludes(no_gnn);
     AddFusionOptions(*cmd, args->fusion)->excludes(no_gnn);
+    AddInstanceOption(*cmd, args->instances)->excludes(no_gnn);
     cmd->add_flag("--history", args->history,
                   "graph.json lists every segment's fused class after each update");
     cmd->add_option("--graph-every", args->graph_every,

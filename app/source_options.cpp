@@ -42,6 +42,18 @@ CLI::Option* AddFusionOptions(CLI::App& command, FusionOptions& o) {
         ->check(PositiveCheck());
 }
 
+CLI::Option* AddInstanceOption(CLI::App& command, graph::InstanceRule& rule) {
+    return command
+        .add_option_function<std::string>(
+            "--instances",
+            [&rule](const std::string& name) { graph::ParseInstanceRule(name, &rule); },
+            "how same part edges join segments into instances: average (default; two "
+            "groups join while the mean probability of the edges between them reaches "
+            "the threshold) or components (union-find: every edge that reaches it joins "
+            "its ends, the paper's rule)")
+        ->check(CLI::IsMember({"average", "components"}));
+}
+
 void AddSourceOptions(CLI::App& command, io::SourceOptions& o) {
     command.add_option("--stride", o.stride, "use every N-th frame")->check(PositiveCheck());
     command.add_option("--first", o.first, "first frame index used")->check(NonNegativeCheck());

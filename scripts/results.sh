@@ -71,6 +71,15 @@ fi
     --json "$MODELS/eval-tune.json"
 [ ! -f "$MODELS/shipped-5.pt" ] || "$SGF" eval --data "$DATA/tune" --model "$MODELS/shipped-5" \
     --modes full --json "$MODELS/eval-tune-stage5.json"
+# Instances by average linkage (the default) against the paper's union-find components, on both
+# splits, every mode ("Instances by average linkage").
+for set in test tune; do
+    for rule in average components; do
+        "$SGF" eval --data "$DATA/$set" --model assets/models/sgfusion --instances "$rule" \
+            --modes full,incremental,incremental_no_fusion,incremental_no_same_part,oracle \
+            --json "$MODELS/eval-$set-instances-$rule.json"
+    done
+done
 
 # Attention ablation (same data, seed and epochs), all edges and 50% of edges.
 EPOCHS=${EPOCHS:-12}

@@ -144,8 +144,8 @@ GraphMetricCounts ScoreGraph(const GraphSample& s, const gnn::Prediction& p,
     for (std::size_t e = 0; e < s.edges(); ++e) {
         same_part.push_back({s.edge_from[e], s.edge_to[e], p.PredicateRow(e)[io::kSamePart]});
     }
-    const std::vector<SegmentId> instance =
-        graph::InstancesFromSamePart(s.node_ids, top, same_part, params.same_part_threshold);
+    const std::vector<SegmentId> instance = graph::InstancesFromSamePart(
+        s.node_ids, top, same_part, params.same_part_threshold, params.instance_rule);
     std::unordered_map<std::int64_t, std::size_t> node_of;
     for (std::size_t i = 0; i < s.nodes(); ++i) node_of[s.node_ids[i].value()] = i;
     const std::size_t n = s.surfel_segment.size();

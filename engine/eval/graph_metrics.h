@@ -10,6 +10,7 @@
 
 #include "engine/gnn/model.h"
 #include "engine/graph/graph_sample.h"
+#include "engine/graph/instances.h"
 #include "engine/io/label_set.h"
 
 namespace sgf::eval {
@@ -17,7 +18,8 @@ namespace sgf::eval {
 /// Thresholds of the scene graph metrics.
 struct GraphMetricParams {
     float same_part_threshold = 0.5f;  ///< instances: same part edges at least this probable
-    float pq_match_iou = 0.5f;         ///< panoptic match threshold (unique matching)
+    graph::InstanceRule instance_rule = graph::InstanceRule::kAverageLinkage;  ///< how they join
+    float pq_match_iou = 0.5f;  ///< panoptic match threshold (unique matching)
 };
 
 /// Counters over one or more scenes; Finish() turns them into the reported figures.

@@ -260,8 +260,8 @@ void PipelineRunner::UpdateInstances() {
         if (a == index.end() || b == index.end()) continue;
         same_part.push_back({a->second, b->second, f.probs[io::kSamePart]});
     }
-    const std::vector<SegmentId> component =
-        graph::InstancesFromSamePart(ids, top, same_part, online_.predicate_threshold);
+    const std::vector<SegmentId> component = graph::InstancesFromSamePart(
+        ids, top, same_part, online_.predicate_threshold, online_.instance_rule);
     std::map<SegmentId, SegmentId> components;
     std::map<SegmentId, int> surfels;
     std::set<SegmentId> alive;
@@ -278,6 +278,7 @@ GraphPredictions PipelineRunner::Predictions() const {
     if (model_ == nullptr) return p;
     p.model_id = model_->id();
     p.predicate_threshold = online_.predicate_threshold;
+    p.instance_rule = online_.instance_rule;
     const graph::SceneGraph& g = pipe_.graph();
     for (const auto& [id, f] : fusion_.nodes()) {
         if (g.Node(id) == nullptr || instance_.count(id) == 0) continue;

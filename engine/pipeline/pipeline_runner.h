@@ -31,9 +31,10 @@ namespace sgf::pipeline {
 
 /// Policy of the online prediction.
 struct OnlineParams {
-    bool sync = false;           ///< run each update inline in Step (deterministic)
-    graph::FusionParams fusion;  ///< temporal fusion (enabled, weight cap)
-    float predicate_threshold = 0.5f;
+    bool sync = false;                 ///< run each update inline in Step (deterministic)
+    graph::FusionParams fusion;        ///< temporal fusion (enabled, weight cap)
+    float predicate_threshold = 0.5f;  ///< predicates listed, instances joined, from this on
+    graph::InstanceRule instance_rule = graph::InstanceRule::kAverageLinkage;
     std::uint64_t sample_seed = 7;  ///< point sampling (as PredictGraph)
     bool history = false;           ///< record every node's fused class after each update
     /// When several runners share one model (batch export's jobs), each update holds this.

@@ -83,10 +83,12 @@ std::vector<std::uint8_t> SegmentsPly(const recon::SurfelMap& map) {
 }
 
 GraphPredictions MakeGraphPredictions(const graph::GraphSample& sample, const gnn::Prediction& p,
-                                      const std::string& model_id, float predicate_threshold) {
+                                      const std::string& model_id, float predicate_threshold,
+                                      graph::InstanceRule instance_rule) {
     GraphPredictions out;
     out.model_id = model_id;
     out.predicate_threshold = predicate_threshold;
+    out.instance_rule = instance_rule;
     std::vector<int> top(sample.nodes());
     for (std::size_t i = 0; i < sample.nodes(); ++i) {
         std::array<float, io::kNumClasses> row{};
@@ -105,8 +107,8 @@ GraphPredictions MakeGraphPredictions(const graph::GraphSample& sample, const gn
         out.edge_weight[key] = 1.0f;
         same_part.push_back({sample.edge_from[e], sample.edge_to[e], row[io::kSamePart]});
     }
-    const std::vector<SegmentId> instance =
-        graph::InstancesFromSamePart(sample.node_ids, top, same_part, predicate_threshold);
+    const std::vector<SegmentId> instance = graph::InstancesFromSamePart(
+        sample.node_ids, top, same_part, predicate_threshold, instance_rule);
     for (std::size_t i = 0; i < sample.nodes(); ++i) out.instance[sample.node_ids[i]] = instance[i];
     return out;
 }
@@ -210,6 +212,7 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
         for (auto n : io::kPredicateNames) preds.push_back(std::string(n));
         j["labels"] = {{"classes", classes}, {"predicates", preds}};
         j["predicate_threshold"] = predictions->predicate_threshold;
+        j["instance_rule"] = graph::InstanceRuleName(predictions->instance_rule);
         // Instances: members grouped by instance id; class from the summed, weighted
         // distributions of the members.
         std::map<SegmentId, std::vector<SegmentId>> members;

@@ -11,6 +11,7 @@
 
 #include "engine/gnn/model.h"
 #include "engine/graph/graph_sample.h"
+#include "engine/graph/instances.h"
 #include "engine/graph/scene_graph.h"
 #include "engine/io/gravity.h"
 #include "engine/io/label_set.h"
@@ -39,6 +40,8 @@ struct NodeHistoryEntry {
 struct GraphPredictions {
     std::string model_id;
     float predicate_threshold = 0.5f;  ///< a predicate is listed when at least this probable
+    /// How `instance` was formed from `same part` (at `predicate_threshold`).
+    graph::InstanceRule instance_rule = graph::InstanceRule::kAverageLinkage;
     std::map<SegmentId, std::array<float, io::kNumClasses>> node_probs;
     std::map<SegmentId, float> node_weight;  ///< fusion weight (1 for a single prediction)
     std::map<std::pair<SegmentId, SegmentId>, std::array<float, io::kNumPredicates>> edge_probs;
@@ -49,9 +52,10 @@ struct GraphPredictions {
 };
 
 /// Predictions of `model` output `p` for the graph of `sample`, with instances from `same part`.
-GraphPredictions MakeGraphPredictions(const graph::GraphSample& sample, const gnn::Prediction& p,
-                                      const std::string& model_id,
-                                      float predicate_threshold = 0.5f);
+GraphPredictions MakeGraphPredictions(
+    const graph::GraphSample& sample, const gnn::Prediction& p, const std::string& model_id,
+    float predicate_threshold = 0.5f,
+    graph::InstanceRule instance_rule = graph::InstanceRule::kAverageLinkage);
 
 /// The network's predictions for the current graph of `pipe` (nodes with enough stable
 /// surfels, `model.config().points` sampled points each, a fixed sampling seed).

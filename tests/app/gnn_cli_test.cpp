@@ -192,13 +192,17 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     EXPECT_EQ(full.at("panoptic_class").at("floor").at("tp"), 2);
     // No same part edge can reach probability 1: every segment is its own instance, objects
     // made of several segments no longer match (the graphs come from the cache; measured PQ
-    // 44.8 against 65.4).
+    // 44.8 against 65.4). Under either instance rule; the JSON names the one used.
     const fs::path alone_json = dir / "alone.json";
     const Result alone =
         RunSgfusion("eval --data " + (dir / "data").string() +
-                    " --modes full,oracle --same-part-threshold 1 --json " + alone_json.string());
+                    " --modes full,oracle --same-part-threshold 1 --instances components --json " +
+                    alone_json.string());
     ASSERT_EQ(alone.status, 0) << alone.out;
     const nlohmann::json alone_all = ReadJson(alone_json);
+    EXPECT_EQ(j.at("instance_rule"), "average");
+    EXPECT_EQ(alone_all.at("instance_rule"), "components");
+    EXPECT_DOUBLE_EQ(alone_all.at("same_part_threshold").get<double>(), 1.0);
     const nlohmann::json& a = alone_all.at("modes").at("full");
     EXPECT_EQ(a.at("object_r1"), full.at("object_r1"));
     EXPECT_LT(a.at("pq").get<double>(), full.at("pq").get<double>() - 5.0) << alone.out;
@@ -224,6 +228,7 @@ TEST(GnnCliTest, RunWritesTheShippedModelsPredictions) {
     const nlohmann::json g = ReadJson(out / "graph.json");
     EXPECT_EQ(g.at("model").get<std::string>().rfind("sgf-", 0), 0u);
     EXPECT_EQ(g.at("labels").at("classes").size(), 20u);
+    EXPECT_EQ(g.at("instance_rule"), "average");
     int predicted = 0;
     for (const auto& s : g.at("segments")) {
         if (!s.contains("class_probs")) continue;

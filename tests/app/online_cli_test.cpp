@@ -182,7 +182,7 @@ TEST(OnlineCliTest, BenchWithTheNetworkComparesUpdatesWithFullRecomputes) {
 
 TEST(OnlineCliTest, OnlineOptionsNeedTheNetwork) {
     const fs::path dir = TempDir("opts");
-    for (const char* opt : {"--no-fusion", "--fusion-cap 5"}) {
+    for (const char* opt : {"--no-fusion", "--fusion-cap 5", "--instances components"}) {
         const Result r =
             RunSgfusion("run " + kSample + " --out " + dir.string() + " --no-gnn " + opt);
         EXPECT_NE(r.status, 0) << opt;
