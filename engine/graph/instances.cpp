@@ -51,7 +51,7 @@ struct Candidate {
     std::uint32_t stamp_a = 0, stamp_b = 0;
 };
 
-/// The best candidate first: highest mean, then the smallest groups (a deterministic order).
+/// The best candidate first: highest mean, then the lowest group indices (a deterministic order).
 struct Worse {
     bool operator()(const Candidate& x, const Candidate& y) const {
         if (x.mean != y.mean) return x.mean < y.mean;
@@ -74,8 +74,6 @@ std::vector<SegmentId> AverageLinkage(const std::vector<SegmentId>& node_ids,
             ++l.count;
         }
     }
-    std::vector<int> group(n);
-    std::iota(group.begin(), group.end(), 0);
     std::vector<SegmentId> name(node_ids);
     std::vector<std::uint32_t> stamp(n, 0);
     std::vector<std::vector<int>> members(n);
@@ -110,7 +108,6 @@ std::vector<SegmentId> AverageLinkage(const std::vector<SegmentId>& node_ids,
             back[c.a] = into;
         }
         links[ub].clear();
-        for (int v : members[ub]) group[static_cast<std::size_t>(v)] = c.a;
         members[ua].insert(members[ua].end(), members[ub].begin(), members[ub].end());
         members[ub].clear();
         name[ua] = std::min(name[ua], name[ub]);
@@ -119,7 +116,9 @@ std::vector<SegmentId> AverageLinkage(const std::vector<SegmentId>& node_ids,
         for (const auto& [other, l] : links[ua]) offer(c.a, other, l);
     }
     std::vector<SegmentId> out(n);
-    for (std::size_t v = 0; v < n; ++v) out[v] = name[static_cast<std::size_t>(group[v])];
+    for (std::size_t g = 0; g < n; ++g) {
+        for (int v : members[g]) out[static_cast<std::size_t>(v)] = name[g];
+    }
     return out;
 }
 
