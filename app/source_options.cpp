@@ -51,7 +51,8 @@ CLI::Option* AddInstanceOption(CLI::App& command, graph::InstanceRule& rule) {
             "groups join while the mean probability of the edges between them reaches "
             "the threshold) or components (union-find: every edge that reaches it joins "
             "its ends, the paper's rule)")
-        ->check(CLI::IsMember({"average", "components"}));
+        ->check(CLI::IsMember({graph::InstanceRuleName(graph::InstanceRule::kAverageLinkage),
+                               graph::InstanceRuleName(graph::InstanceRule::kComponents)}));
 }
 
 void AddSourceOptions(CLI::App& command, io::SourceOptions& o) {
