@@ -50,6 +50,7 @@ struct SynthArgs {
     std::string sensor_file;
     int per_scene = 3;
     int max_scenes = 4;
+    int walk_candidates = 1;
 };
 
 int RunStats(const SynthArgs& args) {
@@ -72,6 +73,7 @@ synth::CaptureParams MakeParams(const SynthArgs& args) {
     params.width = args.width;
     params.height = args.height;
     params.trajectory.frames = args.frames;
+    params.walk_candidates = args.walk_candidates;
     if (!args.sensor_file.empty()) {
         params.sensor =
             synth::SensorParamsFromJson(io::ReadTextFile(args.sensor_file), args.sensor_file);
@@ -111,7 +113,7 @@ int RunGenerate(const SynthArgs& args) {
     FrameProgress progress;
     int written = 0, skipped = 0;
     long long frames = 0;
-    double frame_seconds = 0.0, reach_seconds = 0.0, coverage_sum = 0.0;
+    double frame_seconds = 0.0, reach_seconds = 0.0, choice_seconds = 0.0, coverage_sum = 0.0;
     int objects = 0, below_half = 0;
     std::vector<std::pair<double, std::string>> walks;  // metres, scene
     for (int i = 0; i < args.scenes; ++i) {
@@ -136,6 +138,7 @@ int RunGenerate(const SynthArgs& args) {
         frames += result.frames;
         frame_seconds += result.frame_seconds;
         reach_seconds += result.reach_seconds;
+        choice_seconds += result.choice_seconds;
         coverage_sum += synth::MeanCoverage(result.coverage);
         if (result.frames > 0) walks.emplace_back(result.walk_length_m, name);
         for (const synth::ObjectCoverage& c : result.coverage) {
@@ -153,9 +156,9 @@ int RunGenerate(const SynthArgs& args) {
     if (frames > 0) {
         std::cout << fmt::format(
             "{:.1f} frames/s ({}x{}, render to files), mean coverage {:.3f} "
-            "(reachable views {:.1f} s per scene)\n",
+            "(reachable views {:.1f} s per scene, choice of walk {:.1f} s per scene)\n",
             frames / frame_seconds, args.width, args.height, coverage_sum / written,
-            reach_seconds / written);
+            reach_seconds / written, choice_seconds / written);
         std::cout << fmt::format(
             "objects below half coverage: {} of {} (synth --stats {} lists the lowest)\n",
             below_half, objects, args.out);
@@ -203,6 +206,9 @@ void RegisterSynthCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--width", args->width, "image width, pixels")->check(CLI::Range(16, 4096));
     cmd->add_option("--height", args->height, "image height, pixels")->check(CLI::Range(16, 4096));
     cmd->add_flag("--clean", args->clean, "no sensor noise or missing depth");
+    cmd->add_option("--walk-candidates", args->walk_candidates,
+                    "walks planned per scene; the one that covers its objects best is written")
+        ->check(CLI::Range(1, 64));
     cmd->add_option("--sensor", args->sensor_file,
                     "sensor model parameters as JSON (keys as in scene.json's sensor_params, "
                     "docs/DATASET.md; missing keys keep their defaults)");

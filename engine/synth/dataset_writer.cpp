@@ -2,6 +2,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -58,13 +59,48 @@ fs::path FramePath(const fs::path& dir, int frame, const char* ext) {
     return dir / (std::to_string(frame) + ext);
 }
 
-// The frame loop: render, measure, write. Returns the coverage of the trajectory and in
-// `reach_seconds` the time of its reachable-view pass.
+render::RenderView FrameView(const CameraIntrinsics& k, const Pose& pose) {
+    render::RenderView view;
+    view.intrinsics = k;
+    view.T_camera_to_world = pose;
+    view.near_m = 0.05f;
+    view.far_m = 50.0f;
+    return view;
+}
+
+struct WalkScore {
+    int poor = 0;       // objects below kPoorCoverage
+    double mean = 0.0;  // mean object coverage
+    bool BetterThan(const WalkScore& o) const {
+        return poor < o.poor || (poor == o.poor && mean > o.mean);
+    }
+};
+
+// Coverage of `poses` from every `stride`-th frame, counted on a copy of `coverage`.
+WalkScore ScoreWalk(const std::vector<Pose>& poses, int stride, const CameraIntrinsics& k,
+                    const render::Mesh& mesh, render::Renderer& renderer, CoverageCounter coverage,
+                    float range) {
+    for (std::size_t f = 0; f < poses.size(); f += static_cast<std::size_t>(stride)) {
+        renderer.BeginFrame(FrameView(k, poses[f]), kBackground);
+        renderer.Draw(mesh, {.shaded = false});
+        coverage.AddFrame(k, poses[f], renderer.ReadDepth(), renderer.ReadIds(), range);
+    }
+    const std::vector<ObjectCoverage> report = coverage.Report();
+    WalkScore score;
+    score.mean = MeanCoverage(report);
+    for (const ObjectCoverage& c : report) score.poor += c.Fraction() < kPoorCoverage ? 1 : 0;
+    return score;
+}
+
+// The frame loop: render, measure, write. Plans the walk (CaptureParams::walk_candidates) into
+// `poses` and returns its coverage; `reach_seconds` gets the time of the reachable-view pass
+// and `choice_seconds` that of scoring the walks.
 std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams& params,
                                         const SceneIdentity& identity, const fs::path& root,
-                                        const std::vector<Pose>& poses, render::Mesh mesh,
+                                        std::vector<Pose>* poses_out, render::Mesh mesh,
                                         render::Renderer& renderer, const FrameProgress& progress,
-                                        double* reach_seconds) {
+                                        double* reach_seconds, double* choice_seconds,
+                                        int* chosen_walk) {
     const CameraIntrinsics k = KinectIntrinsics(params.width, params.height);
     KinectSensor sensor(params.sensor, k, Rng(identity.scene_seed).Fork(12).NextU64());
     CoverageParams coverage_params = params.coverage;
@@ -78,14 +114,42 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
     coverage.MarkReachable(renderer, mesh, coverage_range);
     *reach_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - reach_start).count();
+
+    const Rng walk_rng = Rng(identity.scene_seed).Fork(11);
+    std::vector<Pose>& poses = *poses_out;
+    poses = GenerateTrajectory(scene, params.trajectory, Rng(walk_rng).NextU64());
+    const auto choice_start = std::chrono::steady_clock::now();
+    if (params.walk_candidates > 1) {
+        const int stride = std::max(1, params.walk_score_stride);
+        const int score_w = params.walk_score_width > 0
+                                ? std::min(params.walk_score_width, params.width)
+                                : params.width;
+        const CameraIntrinsics score_k = KinectIntrinsics(
+            score_w, std::max(1, static_cast<int>(std::lround(static_cast<double>(params.height) *
+                                                              score_w / params.width))));
+        WalkScore best =
+            ScoreWalk(poses, stride, score_k, mesh, renderer, coverage, coverage_range);
+        for (int c = 1; c < params.walk_candidates; ++c) {
+            // Every other candidate looks with a picker that knows what furniture hides:
+            // better for some rooms, worse for others (docs/DATASET.md, "Choice of walk").
+            TrajectoryParams variant = params.trajectory;
+            variant.picker_occlusion = c % 2 == 1;
+            std::vector<Pose> candidate = GenerateTrajectory(
+                scene, variant, Rng(walk_rng.Fork(static_cast<std::uint64_t>(c))).NextU64());
+            const WalkScore score =
+                ScoreWalk(candidate, stride, score_k, mesh, renderer, coverage, coverage_range);
+            if (score.BetterThan(best)) {
+                best = score;
+                poses = std::move(candidate);
+                *chosen_walk = c;
+            }
+        }
+    }
+    *choice_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - choice_start).count();
     const int frames = static_cast<int>(poses.size());
     for (int f = 0; f < frames; ++f) {
-        render::RenderView view;
-        view.intrinsics = k;
-        view.T_camera_to_world = poses[f];
-        view.near_m = 0.05f;
-        view.far_m = 50.0f;
-        renderer.BeginFrame(view, kBackground);
+        renderer.BeginFrame(FrameView(k, poses[f]), kBackground);
         renderer.Draw(mesh, {.shaded = false});
         const DepthImage depth = renderer.ReadDepth();
         const IdImage ids = renderer.ReadIds();
@@ -199,19 +263,18 @@ SceneWriteResult WriteSceneFolder(const Scene& scene, const CaptureParams& param
     SceneWriteResult result;
     if (frames > 0) {
         const auto start = std::chrono::steady_clock::now();
-        result.poses = GenerateTrajectory(scene, params.trajectory,
-                                          Rng(identity.scene_seed).Fork(11).NextU64());
+        result.coverage = WriteFrames(scene, params, identity, tmp, &result.poses, std::move(lit),
+                                      *renderer, progress, &result.reach_seconds,
+                                      &result.choice_seconds, &result.chosen_walk);
         result.walk_length_m = WalkLength(result.poses);
-        result.coverage = WriteFrames(scene, params, identity, tmp, result.poses, std::move(lit),
-                                      *renderer, progress, &result.reach_seconds);
         result.frames = static_cast<int>(result.poses.size());
         result.frame_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
-            result.reach_seconds;
+            result.reach_seconds - result.choice_seconds;
     }
     io::WriteFileAtomic((tmp / "scene.json").string(),
                         SceneJson(scene, params, identity, k, result.frames, result.walk_length_m,
-                                  result.coverage));
+                                  result.coverage, result.chosen_walk));
     fs::rename(tmp, final_path, ec);
     if (ec) throw OutputError(final_path.string(), "cannot rename finished scene: " + ec.message());
     return result;

@@ -38,6 +38,13 @@ struct CaptureParams {
     LightingParams lighting;
     CoverageParams coverage;                      ///< camera heights are taken from `trajectory`
     RoomOrder room_order = RoomOrder::kBalanced;  ///< see DatasetSceneParams
+    /// Walks planned per scene (seeds differ); each is scored by rendering every
+    /// walk_score_stride-th frame and the one leaving the fewest objects below kPoorCoverage
+    /// (then the highest mean coverage) is written. 1 = the first walk, unscored, >= 1
+    int walk_candidates = 1;
+    int walk_score_stride = 3;   ///< frames, >= 1
+    int walk_score_width = 160;  ///< scoring image width (height by the aspect), at most the
+                                 ///< capture width; 0 = the capture size
 };
 
 /// Identifies a scene within a dataset (written to scene.json and the gt/ JSON files).
@@ -55,6 +62,8 @@ struct SceneWriteResult {
     std::vector<ObjectCoverage> coverage;  ///< empty without frames
     double frame_seconds = 0.0;            ///< wall time of the frame loop (render to files), s
     double reach_seconds = 0.0;            ///< wall time of the coverage's reachable-view pass, s
+    double choice_seconds = 0.0;           ///< wall time of planning and scoring the walks, s
+    int chosen_walk = 0;                   ///< index of the written walk among the candidates
     double walk_length_m = 0.0;            ///< WalkLength(poses), as in scene.json
 };
 

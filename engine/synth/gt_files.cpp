@@ -180,7 +180,8 @@ std::string RelationshipsJson(const Scene& scene, const std::string& scan) {
 
 std::string SceneJson(const Scene& scene, const CaptureParams& params,
                       const SceneIdentity& identity, const CameraIntrinsics& k, int frames,
-                      double walk_length_m, const std::vector<ObjectCoverage>& coverage) {
+                      double walk_length_m, const std::vector<ObjectCoverage>& coverage,
+                      int chosen_walk) {
     json polygon = json::array();
     for (const Eigen::Vector2f& p : scene.floor_polygon)
         polygon.push_back({Num(p.x()), Num(p.y())});
@@ -220,6 +221,15 @@ std::string SceneJson(const Scene& scene, const CaptureParams& params,
           {"max_gain", Num(params.lighting.max_gain)}}},
         {"coverage", CoverageJson(coverage, params.coverage)},
     };
+    if (params.walk_candidates > 1) {  // absent otherwise, so single walks keep their bytes
+        j["walk_choice"] = {{"candidates", params.walk_candidates},
+                            {"score_stride_frames", params.walk_score_stride},
+                            {"score_width", params.walk_score_width > 0
+                                                ? std::min(params.walk_score_width, params.width)
+                                                : params.width},
+                            {"chosen", chosen_walk},
+                            {"chosen_picker_occlusion", chosen_walk % 2 == 1}};
+    }
     return j.dump(2) + "\n";
 }
 

@@ -25,7 +25,8 @@ std::string RelationshipsJson(const Scene& scene, const std::string& scan);
 /// coverage per object. Contains no timings, so reruns are byte-identical.
 std::string SceneJson(const Scene& scene, const CaptureParams& params,
                       const SceneIdentity& identity, const CameraIntrinsics& intrinsics, int frames,
-                      double walk_length_m, const std::vector<ObjectCoverage>& coverage);
+                      double walk_length_m, const std::vector<ObjectCoverage>& coverage,
+                      int chosen_walk = 0);
 
 /// Sensor parameters from a JSON object with the keys of scene.json's `sensor_params`
 /// (docs/DATASET.md); keys it lacks keep their defaults. Throws InputError naming `source`

@@ -32,6 +32,9 @@ struct TrajectoryParams {
     float shake_frequency_hz = 1.5f;      ///< knots of the smoothed shake noise, Hz
     float grid_cell_m = 0.1f;             ///< free-space grid used for planning, metres
     float obstacle_min_height_m = 0.15f;  ///< objects lower than this can be walked over, m
+    /// The view picker treats samples behind furniture (a sight line through the box of a
+    /// closed primitive) as hidden, so a look from above does not count the bottom shelf.
+    bool picker_occlusion = false;
 };
 
 /// Camera-to-world poses (OpenCV axes, world z up, metres), one per frame at `params.fps`.

@@ -33,6 +33,25 @@ bool LineOfSight(const Scene& scene, const Eigen::Vector2d& eye, const Eigen::Ve
     return true;
 }
 
+// True when the segment a -> b meets `box` (slab test).
+bool SegmentHitsBox(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                    const Eigen::AlignedBox3f& box) {
+    float t0 = 0.0f, t1 = 1.0f;
+    for (int k = 0; k < 3; ++k) {
+        const float d = b[k] - a[k];
+        if (std::abs(d) < 1e-9f) {
+            if (a[k] < box.min()[k] || a[k] > box.max()[k]) return false;
+            continue;
+        }
+        float u = (box.min()[k] - a[k]) / d, v = (box.max()[k] - a[k]) / d;
+        if (u > v) std::swap(u, v);
+        t0 = std::max(t0, u);
+        t1 = std::min(t1, v);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 ViewPicker::ViewPicker(const Scene& scene, const TrajectoryParams& params, std::uint64_t seed)
@@ -49,6 +68,37 @@ ViewPicker::ViewPicker(const Scene& scene, const TrajectoryParams& params, std::
     samples_ = SampleVisibleSurface(scene, coarse, seed, &counts);
     for (const SurfaceSample& s : samples_) weight_.push_back(1.0f / counts[s.object_index]);
     seen_.assign(samples_.size(), 0);
+    hidden_.assign(samples_.size(), 0);
+    if (params.picker_occlusion) {
+        for (const SceneObject& o : scene.objects) {
+            for (const ObjectPart& part : o.parts) {
+                for (const Solid& solid : part.solids) {
+                    Eigen::AlignedBox3f b = solid.box;
+                    b.min().array() += 0.003f;  // a sample on a face is not behind its own box
+                    b.max().array() -= 0.003f;
+                    if (!b.isEmpty()) boxes_.push_back(b);
+                }
+            }
+        }
+    }
+}
+
+void ViewPicker::MarkHidden(const Eigen::Vector3d& eye) {
+    const Eigen::Vector3f e = eye.cast<float>();
+    for (std::size_t i = 0; i < samples_.size(); ++i) {
+        hidden_[i] = 0;
+        if (seen_[i]) continue;
+        const Eigen::Vector3f d = samples_[i].position - e;
+        const float dist = d.norm();
+        if (dist > 4.0f || dist < 0.05f) continue;
+        const Eigen::Vector3f end = e + d * ((dist - 0.02f) / dist);  // stop short of the face
+        for (const Eigen::AlignedBox3f& box : boxes_) {
+            if (SegmentHitsBox(e, end, box)) {
+                hidden_[i] = 1;
+                break;
+            }
+        }
+    }
 }
 
 double ViewPicker::Gain(const Eigen::Vector3d& eye, const LookKey& look, bool mark) {
@@ -61,7 +111,7 @@ double ViewPicker::Gain(const Eigen::Vector3d& eye, const LookKey& look, bool ma
     const double ty = 0.85 * std::tan(0.5 * params_.vertical_fov_deg * kDeg);
     double gain = 0.0;
     for (std::size_t i = 0; i < samples_.size(); ++i) {
-        if (seen_[i]) continue;
+        if (seen_[i] || hidden_[i]) continue;
         const Eigen::Vector3d d = samples_[i].position.cast<double>() - eye;
         const double z = d.dot(f);
         if (z < 0.5 || z > 4.0) continue;
@@ -79,6 +129,7 @@ double ViewPicker::Gain(const Eigen::Vector3d& eye, const LookKey& look, bool ma
 
 LookKey ViewPicker::Pick(const Eigen::Vector3d& eye, const LookKey* previous, Rng& rng) {
     const double reach = 0.8 * params_.max_angular_speed_dps * kDeg * params_.look_interval_s;
+    if (!boxes_.empty()) MarkHidden(eye);
     std::vector<double> yaws;
     if (previous) {
         for (int j = -4; j <= 4; ++j) yaws.push_back(previous->yaw + reach * j / 4.0);

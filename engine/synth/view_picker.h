@@ -21,8 +21,9 @@ struct LookKey {
     double pitch = 0.0;  ///< radians, positive up
 };
 
-/// Greedy next-best-view over coarse surface samples (no occlusion by furniture; walls of
-/// L-shaped rooms do block).
+/// Greedy next-best-view over coarse surface samples. Walls of L-shaped rooms block the view;
+/// furniture does only with TrajectoryParams::picker_occlusion (sight lines tested against the
+/// boxes of closed primitives once per keyframe).
 class ViewPicker {
 public:
     ViewPicker(const Scene& scene, const TrajectoryParams& params, std::uint64_t seed);
@@ -32,12 +33,17 @@ public:
 
 private:
     double Gain(const Eigen::Vector3d& eye, const LookKey& look, bool mark);
+    /// With TrajectoryParams::picker_occlusion: marks in hidden_ the unseen samples within
+    /// reach of `eye` whose sight line crosses a closed primitive's box.
+    void MarkHidden(const Eigen::Vector3d& eye);
 
     const Scene& scene_;
     const TrajectoryParams& params_;
     std::vector<SurfaceSample> samples_;
     std::vector<float> weight_;  // 1 / samples of the sample's object
     std::vector<char> seen_;
+    std::vector<char> hidden_;                // from the current eye (picker_occlusion)
+    std::vector<Eigen::AlignedBox3f> boxes_;  // closed primitives, shrunk (picker_occlusion)
 };
 
 }  // namespace sgf::synth

@@ -165,13 +165,35 @@ TEST(SynthCliTest, RoomOrderBalancesEverySixScenesOrLeavesTypesToTheSeeds) {
               2);
 }
 
+// --walk-candidates K plans K walks and writes the one that covers its objects best; scene.json
+// says which, and synth prints what the choice cost.
+TEST(SynthCliTest, WalkCandidatesAreRecordedInSceneJson) {
+    const fs::path out = TempDir("walks") / "data";
+    const Result r = RunSgfusion("synth --out " + out.string() +
+                                 " --scenes 1 --seed 3 --frames 60 --width 64 --height 48"
+                                 " --walk-candidates 3");
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("choice of walk"), std::string::npos) << r.out;
+    const nlohmann::json j =
+        nlohmann::json::parse(sgf::io::ReadTextFile((out / "scene_0000" / "scene.json").string()));
+    ASSERT_TRUE(j.contains("walk_choice")) << j.dump();
+    EXPECT_EQ(j["walk_choice"]["candidates"], 3);
+    EXPECT_EQ(j["walk_choice"]["score_stride_frames"], 3);
+    EXPECT_EQ(j["walk_choice"]["score_width"], 64);  // 160 or the capture width if smaller
+    const int chosen = j["walk_choice"]["chosen"].get<int>();
+    EXPECT_GE(chosen, 0);
+    EXPECT_LT(chosen, 3);
+    EXPECT_EQ(j["walk_choice"]["chosen_picker_occlusion"].get<bool>(), chosen % 2 == 1);
+}
+
 TEST(SynthCliTest, BadArgumentsAreOneLineWithStatus2) {
     const std::string out = (TempDir("bad") / "x").string();
     for (const std::string& args :
          {std::string("synth"), "synth --out " + out + " --scenes 0",
           "synth --out " + out + " --room garage", "synth --out " + out + " --frames -1",
           "synth --out " + out + " --width 8", std::string("synth --stats a --contact-sheet b"),
-          "synth --contact-sheet " + out, "synth --out " + out + " --bogus"}) {
+          "synth --contact-sheet " + out, "synth --out " + out + " --bogus",
+          "synth --out " + out + " --walk-candidates 0"}) {
         const Result r = RunSgfusion(args);
         EXPECT_EQ(r.status, 2) << args << ": " << r.out;
         EXPECT_EQ(CountLines(r.out), 1) << args << ": " << r.out;

@@ -143,6 +143,40 @@ TEST_F(CaptureWriterTest, RerunsAreByteIdentical) {
         << "another scene seed gives another sequence";
 }
 
+// Four walks planned for one scene, each scored from all its frames (stride 1, so the score is
+// the coverage the written walk reports): the one written covers the room better than the
+// single walk does, and scene.json says which it was.
+TEST_F(CaptureWriterTest, WalkChoiceWritesTheCandidateThatCoversMost) {
+    const fs::path root = TempDir("walks");
+    const synth::CaptureParams one = SmallParams(90);
+    synth::CaptureParams four = one;
+    four.walk_candidates = 4;
+    four.walk_score_stride = 1;
+    const synth::SceneWriteResult a = Write(root / "one" / "scene_0000", one);
+    const synth::SceneWriteResult b = Write(root / "four" / "scene_0000", four);
+    auto poor = [](const synth::SceneWriteResult& r) {
+        return std::count_if(r.coverage.begin(), r.coverage.end(),
+                             [](const auto& c) { return c.Fraction() < synth::kPoorCoverage; });
+    };
+    const double mean_a = synth::MeanCoverage(a.coverage), mean_b = synth::MeanCoverage(b.coverage);
+    EXPECT_EQ(a.chosen_walk, 0);
+    EXPECT_GT(b.chosen_walk, 0) << "the first walk is the best of four here";
+    EXPECT_LE(poor(b), poor(a));
+    EXPECT_GT(mean_b, mean_a + 0.005);
+    ASSERT_EQ(a.poses.size(), b.poses.size());
+    EXPECT_NE(a.poses[45].matrix(), b.poses[45].matrix());
+    EXPECT_GE(b.choice_seconds, 0.0);
+    const auto meta_a = nlohmann::json::parse(
+        io::ReadTextFile((root / "one" / "scene_0000" / "scene.json").string()));
+    const auto meta_b = nlohmann::json::parse(
+        io::ReadTextFile((root / "four" / "scene_0000" / "scene.json").string()));
+    EXPECT_FALSE(meta_a.contains("walk_choice"));
+    ASSERT_TRUE(meta_b.contains("walk_choice"));
+    EXPECT_EQ(meta_b["walk_choice"]["candidates"], 4);
+    EXPECT_EQ(meta_b["walk_choice"]["chosen"], b.chosen_walk);
+    EXPECT_NEAR(meta_b["coverage"]["mean"].get<double>(), mean_b, 1e-5);
+}
+
 TEST_F(CaptureWriterTest, GroundTruthFilesDescribeTheScene) {
     const fs::path scene = TempDir("gt") / "scene_0000";
     Write(scene, SmallParams(3));

@@ -1,6 +1,7 @@
 // The walk: a camera whose start falls in a pocket of free space must still walk; it goes
 // through passages a person would take, uses its budget in a room larger than the walk, and
-// spreads its waypoints over the free space of furnished rooms.
+// spreads its waypoints over the free space of furnished rooms. The view picker can be told
+// what furniture hides.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include "engine/synth/scene.h"
 #include "engine/synth/shapes.h"
 #include "engine/synth/trajectory.h"
+#include "engine/synth/view_picker.h"
 
 namespace sgf::synth {
 namespace {
@@ -37,6 +39,18 @@ Scene CorridorAndPocket() {
         scene.objects.push_back(std::move(o));
     }
     return scene;
+}
+
+void AddSolidBox(Scene* scene, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+    SceneObject o;
+    o.id = static_cast<std::uint32_t>(scene->objects.size() + 1);
+    o.class_id = 2;
+    MeshBuilder b(0.1f);
+    b.Box(Eigen::AlignedBox3f(lo, hi), Material{});
+    std::vector<Solid> solids = b.Solids();  // before Take, which empties them
+    o.parts.push_back({"body", b.Take(), std::move(solids)});
+    o.bounds = Eigen::AlignedBox3f(lo, hi);
+    scene->objects.push_back(std::move(o));
 }
 
 TEST(TrajectoryTest, AStartInAPocketOfFreeSpaceStillWalksTheRoom) {
@@ -139,6 +153,36 @@ TEST(TrajectoryTest, WaypointsOfFurnishedRoomsSpreadOverTheirFreeSpace) {
     }
     std::printf("walks of the 24 rooms: shortest %.1f m, %d under 3 m\n", shortest, short_walks);
     EXPECT_LE(short_walks, 3);
+}
+
+// A box on the floor 2 m in front of the eye (+x) stands behind a cabinet 1.6 m high (its front
+// a fifth of its surface); an equal
+// box 2 m behind the eye (-x) stands in the open. Each object weighs the same, so looking along
+// +x shows the cabinet's front and, to a picker that ignores furniture, the hidden box as well:
+// more than the open box alone. Told what furniture hides, the picker looks at the open box.
+TEST(ViewPickerTest, WithOcclusionItLooksAtWhatFurnitureDoesNotHide) {
+    Scene scene;
+    scene.floor_polygon = {{-4, -4}, {4, -4}, {4, 4}, {-4, 4}};
+    scene.wall_height_m = 2.6f;
+    AddSolidBox(&scene, {1.0f, -0.4f, 0.0f}, {1.8f, 0.4f, 1.6f});      // cabinet
+    AddSolidBox(&scene, {2.0f, -0.15f, 0.0f}, {2.3f, 0.15f, 0.3f});    // hidden box
+    AddSolidBox(&scene, {-2.3f, -0.15f, 0.0f}, {-2.0f, 0.15f, 0.3f});  // open box
+    const Eigen::Vector3d eye(0.0, 0.0, 1.4);
+    for (const bool occlusion : {false, true}) {
+        TrajectoryParams params;
+        params.picker_occlusion = occlusion;
+        for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+            ViewPicker picker(scene, params, seed);
+            Rng rng(seed);
+            const LookKey look = picker.Pick(eye, nullptr, rng);
+            const double forward = std::cos(look.yaw);  // +1 towards the cabinet, -1 away
+            if (occlusion) {
+                EXPECT_LT(forward, -0.9) << "seed " << seed << " yaw " << look.yaw;
+            } else {
+                EXPECT_GT(forward, 0.9) << "seed " << seed << " yaw " << look.yaw;
+            }
+        }
+    }
 }
 
 }  // namespace
