@@ -102,7 +102,7 @@ double Mean(const std::vector<double>& v) {
 
 /// The network's part of the report: JSON and the paper's table as text.
 void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
-    std::vector<double> total, nodes, edges;
+    std::vector<double> total, nodes, edges, unchanged;
     std::vector<double> count[5], ms[5];
     for (const pipeline::GnnUpdateRecord& u : g.updates) {
         const gnn::UpdateStats& s = u.stats;
@@ -110,6 +110,7 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         nodes.push_back(s.nodes);
         edges.push_back(s.edges);
         count[0].push_back(s.node_features);
+        unchanged.push_back(s.unchanged_fed);
         ms[0].push_back(s.node_ms);
         count[1].push_back(s.edge_features);
         ms[1].push_back(s.edge_ms);
@@ -163,6 +164,7 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
                       {"full_vs_update_total", total_ratio},
                       {"full_vs_update_steady_total", steady_total_ratio},
                       {"per_update", table},
+                      {"fed_unchanged_mean", Mean(unchanged)},
                       {"thread",
                        {{"frames", g.thread_frames},
                         {"wall_s", g.thread_wall_s},
@@ -172,17 +174,18 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
     *text += fmt::format(
         "network updates (inline, same core): {} updates, graph median {:.0f} nodes / {:.0f} "
         "directed edges\n  {:<20} {:>10} {:>9}\n{}"
+        "  fed but unchanged    {:>10.1f}           (inputs as cached: not encoded again)\n"
         "  update total         median {:.2f} ms, p95 {:.2f} ms (median by thirds {:.2f} / {:.2f} /"
         " {:.2f} ms)\n"
         "  full recompute       median {:.2f} ms ({} compared; full / incremental median {:.1f}x,"
         " steady state {:.1f}x; in total {:.1f}x, steady state {:.1f}x)\n"
         "end to end with the GNN thread: {:.1f} fps ({} frames in {:.1f} s, {} updates)\n",
         g.updates.size(), pipeline::Quantile(nodes, 0.5), pipeline::Quantile(edges, 0.5),
-        "per update", "computed", "ms (mean)", rows, pipeline::Quantile(total, 0.5),
-        pipeline::Quantile(total, 0.95), thirds[0], thirds[1], thirds[2],
-        pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(), pipeline::Quantile(ratio, 0.5),
-        pipeline::Quantile(steady, 0.5), total_ratio, steady_total_ratio, thread_fps,
-        g.thread_frames, g.thread_wall_s, g.thread_updates);
+        "per update", "computed", "ms (mean)", rows, Mean(unchanged),
+        pipeline::Quantile(total, 0.5), pipeline::Quantile(total, 0.95), thirds[0], thirds[1],
+        thirds[2], pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(),
+        pipeline::Quantile(ratio, 0.5), pipeline::Quantile(steady, 0.5), total_ratio,
+        steady_total_ratio, thread_fps, g.thread_frames, g.thread_wall_s, g.thread_updates);
 }
 
 /// Prediction time over the sequence (the paper's runtime figure).

@@ -32,6 +32,39 @@ void IncrementalPredictor::Clear() {
     incoming_.clear();
 }
 
+bool IncrementalPredictor::SameAsCached(SegmentId id, const graph::GraphSample& fed,
+                                        std::size_t row, std::size_t pn) const {
+    const auto it = nodes_.find(id);
+    if (it == nodes_.end()) return false;
+    const NodeState& s = it->second;
+    const auto points = fed.points.begin() + static_cast<std::ptrdiff_t>(row * pn);
+    const auto geometry =
+        fed.node_geometry.begin() + static_cast<std::ptrdiff_t>(row * graph::kNodeGeometrySize);
+    return s.surfels == fed.node_surfels[row] && s.points.size() == pn &&
+           s.geometry.size() == graph::kNodeGeometrySize &&
+           std::equal(s.points.begin(), s.points.end(), points) &&
+           std::equal(s.geometry.begin(), s.geometry.end(), geometry);
+}
+
+void IncrementalPredictor::AppendCached(const std::set<SegmentId>& node_ids,
+                                        const std::set<SegmentPair>& edge_keys,
+                                        UpdateOutput* out) const {
+    const std::set<SegmentId> done_nodes(out->nodes.begin(), out->nodes.end());
+    for (SegmentId id : node_ids) {
+        if (done_nodes.count(id) > 0) continue;
+        const auto& p = nodes_.at(id).class_probs;
+        out->nodes.push_back(id);
+        out->class_probs.insert(out->class_probs.end(), p.begin(), p.end());
+    }
+    const std::set<SegmentPair> done_edges(out->edges.begin(), out->edges.end());
+    for (const auto& key : edge_keys) {
+        if (done_edges.count(key) > 0) continue;
+        const auto& p = edges_.at(key).predicate_probs;
+        out->edges.push_back(key);
+        out->predicate_probs.insert(out->predicate_probs.end(), p.begin(), p.end());
+    }
+}
+
 UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
     const auto start = Clock::now();
     const int layers = model_->config().layers;
@@ -86,21 +119,28 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
         it = edges_.erase(it);
     }
 
-    // Level 0, nodes: the fed ones.
+    // Level 0, nodes: the fed ones. A fed node whose inputs equal the cached ones is not
+    // encoded again; it goes to repeat_nodes, and what its feed would have recomputed is output
+    // again from the cache below, so fusion counts the observation as before.
     std::set<SegmentId> changed_nodes;
+    std::set<SegmentId> repeat_nodes;
     {
         const auto t = Clock::now();
         std::vector<int> rows;
         std::vector<SegmentId> ids;
+        const std::size_t pn =
+            static_cast<std::size_t>(in.fed.points_per_node) * graph::kPointChannels;
         for (const auto& [id, row] : fed_row) {
             if (present.count(id) == 0) continue;
+            if (SameAsCached(id, in.fed, static_cast<std::size_t>(row), pn)) {
+                repeat_nodes.insert(id);
+                continue;
+            }
             rows.push_back(row);
             ids.push_back(id);
         }
         if (!rows.empty()) {
             const FeatureRows f = model_->EncodeNodes(in.fed, rows);
-            const std::size_t pn =
-                static_cast<std::size_t>(in.fed.points_per_node) * graph::kPointChannels;
             for (std::size_t i = 0; i < ids.size(); ++i) {
                 NodeState& s = nodes_[ids[i]];
                 const auto r = static_cast<std::size_t>(rows[i]);
@@ -116,26 +156,38 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
             }
         }
         out.stats.node_features = static_cast<int>(ids.size());
+        out.stats.unchanged_fed = static_cast<int>(repeat_nodes.size());
         out.stats.node_ms = MsSince(t);
     }
 
-    // Level 0, edges: new ones and those touching a fed node.
+    // Level 0, edges: new ones and those touching a fed node. An edge of an unchanged fed node
+    // is encoded again only when its descriptor changed (its other end grew or moved).
     std::set<SegmentPair> changed_edges;
+    std::set<SegmentPair> repeat_edges;
     {
         const auto t = Clock::now();
         std::vector<SegmentPair> keys;
         std::vector<float> descriptors;
         for (std::size_t k : edge_row) {
             const SegmentPair& key = in.edges[k];
-            const bool fresh = edges_.count(key) == 0;
+            const auto edge = edges_.find(key);
+            const bool fresh = edge == edges_.end();
+            const auto d = in.descriptors.begin() +
+                           static_cast<std::ptrdiff_t>(k * graph::kEdgeDescriptorSize);
             if (!fresh && changed_nodes.count(key.first) == 0 &&
                 changed_nodes.count(key.second) == 0) {
-                continue;
+                if (repeat_nodes.count(key.first) == 0 && repeat_nodes.count(key.second) == 0) {
+                    continue;
+                }
+                const std::vector<float>& cached = edge->second.descriptor;
+                if (std::equal(cached.begin(), cached.end(), d) &&
+                    cached.size() == static_cast<std::size_t>(graph::kEdgeDescriptorSize)) {
+                    repeat_edges.insert(key);
+                    continue;
+                }
             }
             if (fresh) regather.insert(key.second);
             keys.push_back(key);
-            const auto d = in.descriptors.begin() +
-                           static_cast<std::ptrdiff_t>(k * graph::kEdgeDescriptorSize);
             descriptors.insert(descriptors.end(), d, d + graph::kEdgeDescriptorSize);
         }
         if (!keys.empty()) {
@@ -181,6 +233,14 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
         out.stats.layer_ms[static_cast<std::size_t>(l)] = MsSince(t);
         changed_nodes = std::move(layer_nodes);
         changed_edges = std::move(layer_edges);
+        // The same widening for the unchanged feeds, without computing anything.
+        std::set<SegmentPair> reach_edges = repeat_edges;
+        for (SegmentId id : repeat_nodes) {
+            for (SegmentId from : incoming_[id]) reach_edges.insert({from, id});
+            for (SegmentId to : outgoing[id]) reach_edges.insert({id, to});
+        }
+        for (const auto& key : reach_edges) repeat_nodes.insert(key.second);
+        repeat_edges = std::move(reach_edges);
     }
 
     // Heads for what changed at the last layer.
@@ -214,6 +274,8 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
         out.stats.predicate_predictions = static_cast<int>(out.edges.size());
         out.stats.heads_ms = MsSince(t);
     }
+    // What the unchanged feeds reach, from the cache (it equals a recompute).
+    AppendCached(repeat_nodes, repeat_edges, &out);
     out.stats.nodes = static_cast<int>(nodes_.size());
     out.stats.edges = static_cast<int>(edges_.size());
     out.stats.total_ms = MsSince(start);

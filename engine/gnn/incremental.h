@@ -41,6 +41,11 @@ struct UpdateStats {
     std::vector<int> layer_edges;   ///< per GNN layer, edge features computed
     int class_predictions = 0;      ///< nodes whose class distribution was recomputed
     int predicate_predictions = 0;  ///< edges whose predicate distribution was recomputed
+    /// Fed nodes whose points, geometry and surfel count equal the cached ones (a re-feed of a
+    /// segment that did not change): not encoded again, and nothing around them recomputed
+    /// unless an edge's descriptor changed. What the feed reaches within the layers' hops is
+    /// output from the cache (equal to a recompute); the counts above leave it out.
+    int unchanged_fed = 0;
     /// Per GNN layer, edges whose edge-only term (Model::LayerEdgeTerm) was computed; the
     /// other edges of layer_edges reused the cached one.
     std::vector<int> layer_edge_terms;
@@ -72,7 +77,8 @@ public:
     explicit IncrementalPredictor(const Model& model);
 
     /// Brings the cache to the graph of `in` and returns the distributions of the nodes and
-    /// edges whose outputs were recomputed (unchanged ones are not repeated).
+    /// edges whose outputs were recomputed, and of those a fed node whose inputs had not changed
+    /// would have recomputed (from the cache, which equals a recompute); others are not repeated.
     UpdateOutput Update(const UpdateInput& in);
     /// The cached distributions of every node and edge.
     UpdateOutput Current() const;
@@ -87,6 +93,13 @@ public:
     void Clear();
 
 private:
+    /// True when row `row` of `fed` (pn floats of points) is what node `id` was last encoded
+    /// from: same points, geometry and surfel count.
+    bool SameAsCached(SegmentId id, const graph::GraphSample& fed, std::size_t row,
+                      std::size_t pn) const;
+    /// Appends to `out` the cached distributions of `node_ids` and `edge_keys` not in it yet.
+    void AppendCached(const std::set<SegmentId>& node_ids,
+                      const std::set<graph::SegmentPair>& edge_keys, UpdateOutput* out) const;
     struct NodeState {
         int surfels = 0;
         std::vector<float> points;              ///< points_per_node x kPointChannels, as fed

@@ -1,5 +1,6 @@
 // The per-layer feature cache against a full forward pass of the same graph, for every
-// attention variant: feeding one node, removing a node and an edge, adding a node.
+// attention variant: feeding one node, feeding it again unchanged, removing a node and an
+// edge, adding a node.
 #include "engine/gnn/incremental.h"
 
 #include <algorithm>
@@ -109,6 +110,30 @@ TEST_P(IncrementalAttentionTest, UpdatesEqualAFullForwardPassOfTheSameGraph) {
     } else {
         EXPECT_EQ(out.stats.layer_messages_reused[0], 0);
     }
+
+    // 2b. Node 5 fed again with the points it was encoded from (the scheduler's refeed of a
+    // segment that did not change, its edges' descriptors the same): nothing is encoded or
+    // recomputed, and what the feed reaches is output again from the cache, as in step 2.
+    const UpdateOutput step2 = out;
+    out = predictor.Update(Input(ids, chain.edges, Rows(other, {4})));
+    EXPECT_EQ(out.stats.unchanged_fed, 1);
+    EXPECT_EQ(out.stats.node_features, 0);
+    EXPECT_EQ(out.stats.edge_features, 0);
+    EXPECT_EQ(out.stats.layer_nodes, std::vector<int>(2, 0));
+    EXPECT_EQ(out.stats.class_predictions, 0);
+    EXPECT_EQ(out.nodes, step2.nodes);
+    EXPECT_EQ(out.edges, step2.edges);
+    EXPECT_EQ(MaxDifference(out, step2), 0.0);
+    // With node 10 changed in the same update, only node 10 is encoded.
+    out = predictor.Update(Input(ids, chain.edges, Rows(other, {4, 9})));
+    EXPECT_EQ(out.stats.unchanged_fed, 1);
+    EXPECT_EQ(out.stats.node_features, 1);
+    EXPECT_EQ(out.stats.edge_features, 8);  // the edges touching node 10
+    for (SegmentId id : out.nodes) {
+        const int v = static_cast<int>(id.value());
+        EXPECT_TRUE(std::abs(v - 5) <= 4 || std::abs(v - 10) <= 4) << id;
+    }
+    EXPECT_LE(MaxDifference(predictor.Current(), predictor.Recompute()), 1e-5);
 
     // 3. Node 8 leaves, the edges 1 <-> 2 go, node 13 arrives next to nodes 11 and 12.
     std::vector<SegmentPair> edges;
