@@ -121,9 +121,7 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
     const auto choice_start = std::chrono::steady_clock::now();
     if (params.walk_candidates > 1) {
         const int stride = std::max(1, params.walk_score_stride);
-        const int score_w = params.walk_score_width > 0
-                                ? std::min(params.walk_score_width, params.width)
-                                : params.width;
+        const int score_w = WalkScoreWidth(params);
         const CameraIntrinsics score_k = KinectIntrinsics(
             score_w, std::max(1, static_cast<int>(std::lround(static_cast<double>(params.height) *
                                                               score_w / params.width))));
@@ -133,7 +131,7 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
             // Every other candidate looks with a picker that knows what furniture hides:
             // better for some rooms, worse for others (docs/DATASET.md, "Choice of walk").
             TrajectoryParams variant = params.trajectory;
-            variant.picker_occlusion = c % 2 == 1;
+            variant.picker_occlusion = WalkUsesOcclusionPicker(c);
             std::vector<Pose> candidate = GenerateTrajectory(
                 scene, variant, Rng(walk_rng.Fork(static_cast<std::uint64_t>(c))).NextU64());
             const WalkScore score =
@@ -168,6 +166,11 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
 }
 
 }  // namespace
+
+int WalkScoreWidth(const CaptureParams& params) {
+    return params.walk_score_width > 0 ? std::min(params.walk_score_width, params.width)
+                                       : params.width;
+}
 
 CameraIntrinsics KinectIntrinsics(int width, int height) {
     SGF_ASSERT(width > 0 && height > 0);

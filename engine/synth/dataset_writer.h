@@ -67,6 +67,12 @@ struct SceneWriteResult {
     double walk_length_m = 0.0;            ///< WalkLength(poses), as in scene.json
 };
 
+/// The width walks are scored at (CaptureParams::walk_score_width, at most the capture width).
+int WalkScoreWidth(const CaptureParams& params);
+
+/// Whether candidate walk `index` looks with the occlusion-aware view picker (odd indices).
+inline bool WalkUsesOcclusionPicker(int index) { return index % 2 == 1; }
+
 /// Called after each written frame with (frames done, frames total).
 using FrameProgress = std::function<void(int, int)>;
 

@@ -224,11 +224,9 @@ std::string SceneJson(const Scene& scene, const CaptureParams& params,
     if (params.walk_candidates > 1) {  // absent otherwise, so single walks keep their bytes
         j["walk_choice"] = {{"candidates", params.walk_candidates},
                             {"score_stride_frames", params.walk_score_stride},
-                            {"score_width", params.walk_score_width > 0
-                                                ? std::min(params.walk_score_width, params.width)
-                                                : params.width},
+                            {"score_width", WalkScoreWidth(params)},
                             {"chosen", chosen_walk},
-                            {"chosen_picker_occlusion", chosen_walk % 2 == 1}};
+                            {"chosen_picker_occlusion", WalkUsesOcclusionPicker(chosen_walk)}};
     }
     return j.dump(2) + "\n";
 }
