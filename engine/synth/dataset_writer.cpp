@@ -145,14 +145,23 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
     }
     *choice_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - choice_start).count();
+    // Glass drawn alone, to find where it is the nearest surface (SensorParams::glass_no_depth).
+    // Coverage counts what the camera looked at, glass included, as it does for other dropouts.
+    render::Mesh glass;
+    if (params.sensor.glass_no_depth && !params.sensor.clean) glass = scene.PartsMesh("glass");
     const int frames = static_cast<int>(poses.size());
     for (int f = 0; f < frames; ++f) {
         renderer.BeginFrame(FrameView(k, poses[f]), kBackground);
         renderer.Draw(mesh, {.shaded = false});
-        const DepthImage depth = renderer.ReadDepth();
+        DepthImage depth = renderer.ReadDepth();
         const IdImage ids = renderer.ReadIds();
         const ColorImage color = sensor.MeasureColor(renderer.ReadColor());
         coverage.AddFrame(k, poses[f], depth, ids, coverage_range);
+        if (!glass.indices.empty()) {
+            renderer.BeginFrame(FrameView(k, poses[f]), kBackground);
+            renderer.Draw(glass, {.shaded = false});
+            RemoveGlassDepth(renderer.ReadDepth(), &depth);
+        }
         io::WriteFileAtomic(FramePath(root / "color", f, ".jpg").string(),
                             EncodeJpeg(color, params.jpeg_quality));
         io::WritePng16(FramePath(root / "depth", f, ".png").string(), sensor.MeasureDepth(depth));

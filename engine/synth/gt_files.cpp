@@ -18,7 +18,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
     noise_offset_m, disparity_step_per_m, grazing_start_deg, grazing_max_deg, edge_jump_m,
     edge_jump_rel, edge_drop_probability, edge_width_px, dropout_blobs_per_frame,
     dropout_radius_min_px, dropout_radius_max_px, color_noise_sigma, exposure_sigma_stops,
-    white_balance_sigma, drift_time_s, blur)
+    white_balance_sigma, drift_time_s, blur, glass_no_depth)
 
 namespace {
 
@@ -78,6 +78,7 @@ json TrajectoryJson(const TrajectoryParams& p) {
 // Every field, floats printed as their shortest decimal (Num).
 json SensorJson(const SensorParams& p) {
     json j = p;
+    if (!p.glass_no_depth) j.erase("glass_no_depth");  // absent when off: older files keep bytes
     for (auto& item : j.items()) {
         if (item.value().is_number_float()) item.value() = Num(item.value().get<float>());
     }
@@ -236,7 +237,7 @@ SensorParams SensorParamsFromJson(const std::string& text, const std::string& so
     try {
         const json j = json::parse(text);
         if (!j.is_object()) throw InputError(source, std::nullopt, "not a JSON object");
-        const json known = SensorJson(SensorParams{});
+        const json known = SensorParams{};
         for (const auto& item : j.items()) {
             if (!known.contains(item.key())) {
                 throw InputError(source, std::nullopt, "unknown key " + item.key());

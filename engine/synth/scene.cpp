@@ -31,17 +31,32 @@ const SceneObject* Scene::Find(std::uint32_t id) const {
     return nullptr;
 }
 
+namespace {
+
+void AppendPart(const render::Mesh& m, std::uint32_t id, render::Mesh* out) {
+    const auto base = static_cast<std::uint32_t>(out->positions.size());
+    out->positions.insert(out->positions.end(), m.positions.begin(), m.positions.end());
+    out->normals.insert(out->normals.end(), m.normals.begin(), m.normals.end());
+    out->colors.insert(out->colors.end(), m.colors.begin(), m.colors.end());
+    out->ids.insert(out->ids.end(), m.positions.size(), id);
+    for (std::uint32_t i : m.indices) out->indices.push_back(base + i);
+}
+
+}  // namespace
+
 render::Mesh Scene::CombinedMesh() const {
     render::Mesh out;
     for (const SceneObject& object : objects) {
+        for (const ObjectPart& part : object.parts) AppendPart(part.mesh, object.id, &out);
+    }
+    return out;
+}
+
+render::Mesh Scene::PartsMesh(const std::string& part_name) const {
+    render::Mesh out;
+    for (const SceneObject& object : objects) {
         for (const ObjectPart& part : object.parts) {
-            const auto base = static_cast<std::uint32_t>(out.positions.size());
-            const render::Mesh& m = part.mesh;
-            out.positions.insert(out.positions.end(), m.positions.begin(), m.positions.end());
-            out.normals.insert(out.normals.end(), m.normals.begin(), m.normals.end());
-            out.colors.insert(out.colors.end(), m.colors.begin(), m.colors.end());
-            out.ids.insert(out.ids.end(), m.positions.size(), object.id);
-            for (std::uint32_t i : m.indices) out.indices.push_back(base + i);
+            if (part.name == part_name) AppendPart(part.mesh, object.id, &out);
         }
     }
     return out;

@@ -76,6 +76,8 @@ struct Scene {
     const SceneObject* Find(std::uint32_t id) const;
     /// All parts in one mesh (ids = object ids), for rendering.
     render::Mesh CombinedMesh() const;
+    /// The parts named `part_name` of all objects in one mesh (ids = object ids), e.g. "glass".
+    render::Mesh PartsMesh(const std::string& part_name) const;
 };
 
 /// What GenerateScene may vary; every field has a documented default.

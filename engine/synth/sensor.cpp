@@ -104,6 +104,15 @@ float QuantiseDepth(const SensorParams& p, float z_m) {
     return steps > 0.0f ? 1.0f / (steps * p.disparity_step_per_m) : z_m;
 }
 
+void RemoveGlassDepth(const DepthImage& glass_m, DepthImage* depth_m) {
+    SGF_ASSERT(glass_m.width() == depth_m->width() && glass_m.height() == depth_m->height());
+    for (std::size_t i = 0; i < glass_m.size(); ++i) {
+        const float g = glass_m.data()[i];
+        float& z = depth_m->data()[i];
+        if (g > 0.0f && z > 0.0f && g <= z * 1.0001f + 0.001f) z = 0.0f;
+    }
+}
+
 KinectSensor::KinectSensor(const SensorParams& params, const CameraIntrinsics& intrinsics,
                            std::uint64_t seed)
     : params_(params),

@@ -36,6 +36,8 @@ struct SensorParams {
     float dropout_blobs_per_frame = 3.0f;  ///< mean number of random missing blobs per frame
     float dropout_radius_min_px = 2.0f;    ///< blob radius range at 640 px width, pixels
     float dropout_radius_max_px = 7.0f;
+    bool glass_no_depth = false;  ///< no depth where glass (window panes, mirrors) is the nearest
+                                  ///< surface: infrared passes through or reflects away
 
     // Colour.
     float color_noise_sigma = 2.0f;      ///< Gaussian noise per channel, 8-bit levels
@@ -50,6 +52,10 @@ struct SensorParams {
 float DepthNoiseSigma(const SensorParams& params, float z_m);
 /// Depth `z_m` (> 0) with 1/z rounded to the disparity step, metres.
 float QuantiseDepth(const SensorParams& params, float z_m);
+
+/// Sets `depth_m` to 0 (nothing measured) where `glass_m`, the depth of the glass drawn alone,
+/// is the nearest surface (within 1 mm + 0.01 % of depth). Both images have one size.
+void RemoveGlassDepth(const DepthImage& glass_m, DepthImage* depth_m);
 
 /// Applies the model frame by frame. Deterministic in (params, intrinsics, seed) and the
 /// sequence of calls.

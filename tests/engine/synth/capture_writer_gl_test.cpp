@@ -177,6 +177,54 @@ TEST_F(CaptureWriterTest, WalkChoiceWritesTheCandidateThatCoversMost) {
     EXPECT_NEAR(meta_b["coverage"]["mean"].get<double>(), mean_b, 1e-5);
 }
 
+// With glass_no_depth, depth is missing wherever glass is the nearest surface, and only
+// scene.json of such a capture names the option. The table of the test room is made of glass.
+TEST_F(CaptureWriterTest, GlassReturnsNoDepthWhenAsked) {
+    const fs::path root = TempDir("glass");
+    synth::Scene room = MakeTestRoom();
+    room.objects[5].parts[0].name = "glass";
+    const synth::CaptureParams off = SmallParams(30);
+    synth::CaptureParams on = off;
+    on.sensor.glass_no_depth = true;
+    const synth::SceneIdentity id{"scene_0000", 1, 0, 77};
+    const synth::SceneWriteResult a =
+        synth::WriteSceneFolder(room, off, id, (root / "off" / "scene_0000").string(), &renderer());
+    synth::WriteSceneFolder(room, on, id, (root / "on" / "scene_0000").string(), &renderer());
+    const render::Mesh mesh = synth::BakeLighting(room);
+    const render::Mesh glass = room.PartsMesh("glass");
+    ASSERT_FALSE(glass.indices.empty());
+    std::size_t glass_px = 0, measured_off = 0, measured_on = 0;
+    for (std::size_t f = 0; f < a.poses.size(); ++f) {
+        render::RenderView view;
+        view.intrinsics = synth::KinectIntrinsics(160, 120);
+        view.T_camera_to_world = a.poses[f];
+        view.far_m = 50.0f;
+        renderer().BeginFrame(view);
+        renderer().Draw(mesh, {.shaded = false});
+        const IdImage ids = renderer().ReadIds();
+        const std::string name = std::to_string(f) + ".png";
+        const io::Depth16Image d_off =
+            io::ReadDepthImage16((root / "off" / "scene_0000" / "depth" / name).string());
+        const io::Depth16Image d_on =
+            io::ReadDepthImage16((root / "on" / "scene_0000" / "depth" / name).string());
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+            if (ids.data()[i] != room.objects[5].id) continue;
+            ++glass_px;
+            measured_off += d_off.data()[i] > 0 ? 1 : 0;
+            measured_on += d_on.data()[i] > 0 ? 1 : 0;
+        }
+    }
+    ASSERT_GT(glass_px, 500u) << "the walk looks at the glass table";
+    EXPECT_GT(measured_off, glass_px * 8 / 10) << "without the option glass has depth";
+    EXPECT_EQ(measured_on, 0u);
+    const auto meta_off = nlohmann::json::parse(
+        io::ReadTextFile((root / "off" / "scene_0000" / "scene.json").string()));
+    const auto meta_on = nlohmann::json::parse(
+        io::ReadTextFile((root / "on" / "scene_0000" / "scene.json").string()));
+    EXPECT_FALSE(meta_off["sensor_params"].contains("glass_no_depth"));
+    EXPECT_EQ(meta_on["sensor_params"]["glass_no_depth"], true);
+}
+
 TEST_F(CaptureWriterTest, GroundTruthFilesDescribeTheScene) {
     const fs::path scene = TempDir("gt") / "scene_0000";
     Write(scene, SmallParams(3));
