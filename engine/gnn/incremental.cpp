@@ -180,8 +180,8 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
                     continue;
                 }
                 const std::vector<float>& cached = edge->second.descriptor;
-                if (std::equal(cached.begin(), cached.end(), d) &&
-                    cached.size() == static_cast<std::size_t>(graph::kEdgeDescriptorSize)) {
+                if (cached.size() == static_cast<std::size_t>(graph::kEdgeDescriptorSize) &&
+                    std::equal(cached.begin(), cached.end(), d)) {
                     repeat_edges.insert(key);
                     continue;
                 }

@@ -60,6 +60,7 @@ struct UpdateStats {
 };
 
 /// Distributions for a set of nodes and directed edges.
+/// Nodes and edges in no particular order: the recomputed ones, then those output from the cache.
 struct UpdateOutput {
     std::uint64_t graph_version = 0;
     int frame = 0;

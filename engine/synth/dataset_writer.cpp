@@ -120,7 +120,7 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
     poses = GenerateTrajectory(scene, params.trajectory, Rng(walk_rng).NextU64());
     const auto choice_start = std::chrono::steady_clock::now();
     if (params.walk_candidates > 1) {
-        const int stride = std::max(1, params.walk_score_stride);
+        const int stride = WalkScoreStride(params);
         const int score_w = WalkScoreWidth(params);
         const CameraIntrinsics score_k = KinectIntrinsics(
             score_w, std::max(1, static_cast<int>(std::lround(static_cast<double>(params.height) *
@@ -131,7 +131,7 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
             // Every other candidate looks with a picker that knows what furniture hides:
             // better for some rooms, worse for others (docs/DATASET.md, "Choice of walk").
             TrajectoryParams variant = params.trajectory;
-            variant.picker_occlusion = WalkUsesOcclusionPicker(c);
+            variant.picker_occlusion = WalkUsesOcclusionPicker(params, c);
             std::vector<Pose> candidate = GenerateTrajectory(
                 scene, variant, Rng(walk_rng.Fork(static_cast<std::uint64_t>(c))).NextU64());
             const WalkScore score =

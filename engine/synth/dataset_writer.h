@@ -3,6 +3,7 @@
 /// truth (docs/DATASET.md): color/N.jpg, depth/N.png (16-bit mm), pose/N.txt, intrinsic/,
 /// gt/instance/N.png, gt/mesh.ply, gt/objects.json, gt/relationships.json and scene.json.
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -70,8 +71,16 @@ struct SceneWriteResult {
 /// The width walks are scored at (CaptureParams::walk_score_width, at most the capture width).
 int WalkScoreWidth(const CaptureParams& params);
 
-/// Whether candidate walk `index` looks with the occlusion-aware view picker (odd indices).
-inline bool WalkUsesOcclusionPicker(int index) { return index % 2 == 1; }
+/// The stride of the scored frames (CaptureParams::walk_score_stride, at least 1).
+inline int WalkScoreStride(const CaptureParams& params) {
+    return std::max(1, params.walk_score_stride);
+}
+
+/// Whether candidate walk `index` looks with the occlusion-aware view picker: walk 0 as
+/// `params.trajectory.picker_occlusion` says, odd-numbered ones the other way, even ones the same.
+inline bool WalkUsesOcclusionPicker(const CaptureParams& params, int index) {
+    return params.trajectory.picker_occlusion != (index % 2 == 1);
+}
 
 /// Called after each written frame with (frames done, frames total).
 using FrameProgress = std::function<void(int, int)>;

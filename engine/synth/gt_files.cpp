@@ -55,24 +55,26 @@ json SceneParamsJson(const SceneParams& p) {
 }
 
 json TrajectoryJson(const TrajectoryParams& p) {
-    return {{"frames", p.frames},
-            {"fps", p.fps},
-            {"min_height_m", Num(p.min_height_m)},
-            {"max_height_m", Num(p.max_height_m)},
-            {"clearance_m", Num(p.clearance_m)},
-            {"max_speed_mps", Num(p.max_speed_mps)},
-            {"max_angular_speed_dps", Num(p.max_angular_speed_dps)},
-            {"look_interval_s", Num(p.look_interval_s)},
-            {"min_pitch_deg", Num(p.min_pitch_deg)},
-            {"max_pitch_deg", Num(p.max_pitch_deg)},
-            {"pitch_down_deg", Num(p.pitch_down_deg)},
-            {"horizontal_fov_deg", Num(p.horizontal_fov_deg)},
-            {"vertical_fov_deg", Num(p.vertical_fov_deg)},
-            {"shake_translation_m", Num(p.shake_translation_m)},
-            {"shake_rotation_deg", Num(p.shake_rotation_deg)},
-            {"shake_frequency_hz", Num(p.shake_frequency_hz)},
-            {"grid_cell_m", Num(p.grid_cell_m)},
-            {"obstacle_min_height_m", Num(p.obstacle_min_height_m)}};
+    json j = {{"frames", p.frames},
+              {"fps", p.fps},
+              {"min_height_m", Num(p.min_height_m)},
+              {"max_height_m", Num(p.max_height_m)},
+              {"clearance_m", Num(p.clearance_m)},
+              {"max_speed_mps", Num(p.max_speed_mps)},
+              {"max_angular_speed_dps", Num(p.max_angular_speed_dps)},
+              {"look_interval_s", Num(p.look_interval_s)},
+              {"min_pitch_deg", Num(p.min_pitch_deg)},
+              {"max_pitch_deg", Num(p.max_pitch_deg)},
+              {"pitch_down_deg", Num(p.pitch_down_deg)},
+              {"horizontal_fov_deg", Num(p.horizontal_fov_deg)},
+              {"vertical_fov_deg", Num(p.vertical_fov_deg)},
+              {"shake_translation_m", Num(p.shake_translation_m)},
+              {"shake_rotation_deg", Num(p.shake_rotation_deg)},
+              {"shake_frequency_hz", Num(p.shake_frequency_hz)},
+              {"grid_cell_m", Num(p.grid_cell_m)},
+              {"obstacle_min_height_m", Num(p.obstacle_min_height_m)}};
+    if (p.picker_occlusion) j["picker_occlusion"] = true;  // absent when off: files keep bytes
+    return j;
 }
 
 // Every field, floats printed as their shortest decimal (Num).
@@ -223,11 +225,12 @@ std::string SceneJson(const Scene& scene, const CaptureParams& params,
         {"coverage", CoverageJson(coverage, params.coverage)},
     };
     if (params.walk_candidates > 1) {  // absent otherwise, so single walks keep their bytes
-        j["walk_choice"] = {{"candidates", params.walk_candidates},
-                            {"score_stride_frames", params.walk_score_stride},
-                            {"score_width", WalkScoreWidth(params)},
-                            {"chosen", chosen_walk},
-                            {"chosen_picker_occlusion", WalkUsesOcclusionPicker(chosen_walk)}};
+        j["walk_choice"] = {
+            {"candidates", params.walk_candidates},
+            {"score_stride_frames", WalkScoreStride(params)},
+            {"score_width", WalkScoreWidth(params)},
+            {"chosen", chosen_walk},
+            {"chosen_picker_occlusion", WalkUsesOcclusionPicker(params, chosen_walk)}};
     }
     return j.dump(2) + "\n";
 }

@@ -174,6 +174,8 @@ TEST_F(CaptureWriterTest, WalkChoiceWritesTheCandidateThatCoversMost) {
     ASSERT_TRUE(meta_b.contains("walk_choice"));
     EXPECT_EQ(meta_b["walk_choice"]["candidates"], 4);
     EXPECT_EQ(meta_b["walk_choice"]["chosen"], b.chosen_walk);
+    EXPECT_EQ(meta_b["walk_choice"]["chosen_picker_occlusion"], b.chosen_walk % 2 == 1);
+    EXPECT_FALSE(meta_b["trajectory_params"].contains("picker_occlusion"));
     EXPECT_NEAR(meta_b["coverage"]["mean"].get<double>(), mean_b, 1e-5);
 }
 
