@@ -9,13 +9,22 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <string>
+#include <vector>
 
+#include "ui/label_layout.h"
 #include "ui/panels.h"
 
 namespace sgf::ui {
 namespace {
 
 ImU32 Col(Rgb8 c, int alpha = 255) { return IM_COL32(c.r, c.g, c.b, alpha); }
+
+struct EdgeLabel {
+    std::string text;
+    ImVec2 at;     // top-left before placement
+    bool touches;  // the edge touches the selected segment
+};
 
 }  // namespace
 
@@ -85,6 +94,7 @@ void DrawGraphPanel(ViewerState& state, const pipeline::SceneSnapshot& snap,
                       ImVec2(b.x + radius + 3, b.y + radius + 3), Col(c), 4.0f, 0, 1.5f);
     }
     // Edges, labelled where few enough to read (or touching the selection).
+    std::vector<EdgeLabel> labels;
     int shown = 0;
     for (const pipeline::SnapshotEdge& e : snap.edges) {
         if (EdgeShown(e, state.view.edge_threshold, state.view.show_same_part)) ++shown;
@@ -109,12 +119,29 @@ void DrawGraphPanel(ViewerState& state, const pipeline::SceneSnapshot& snap,
             ImVec2(tip.x - dx / len * 7 + dy / len * 3, tip.y - dy / len * 7 - dx / len * 3),
             color);
         if (k >= 0 && (touches || shown <= 40)) {
-            const std::string text =
-                fmt::format("{} {:.2f}", io::kPredicateNames[static_cast<std::size_t>(k)],
-                            e.probs[static_cast<std::size_t>(k)]);
-            draw->AddText(ImVec2(a.x + dx / 3, a.y + dy / 3), IM_COL32(230, 230, 230, 255),
-                          text.c_str());
+            labels.push_back(
+                {fmt::format("{} {:.2f}", io::kPredicateNames[static_cast<std::size_t>(k)],
+                             e.probs[static_cast<std::size_t>(k)]),
+                 ImVec2(a.x + dx / 3, a.y + dy / 3), touches});
         }
+    }
+    // Labels over the lines: the selection's first, each inside the canvas and none over another.
+    std::stable_sort(labels.begin(), labels.end(), [](const EdgeLabel& l, const EdgeLabel& r) {
+        return l.touches && !r.touches;
+    });
+    std::vector<LabelBox> boxes;
+    for (const EdgeLabel& l : labels) {
+        const ImVec2 size = ImGui::CalcTextSize(l.text.c_str());
+        boxes.push_back({l.at.x, l.at.y, size.x + 4.0f, size.y});
+    }
+    const std::vector<bool> drawn = PlaceLabels(&boxes, {origin.x, origin.y, avail.x, avail.y});
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (!drawn[i]) continue;
+        const LabelBox& b = boxes[i];
+        draw->AddRectFilled(ImVec2(b.x, b.y), ImVec2(b.x + b.w, b.y + b.h),
+                            IM_COL32(20, 22, 28, 200), 2.0f);
+        draw->AddText(ImVec2(b.x + 2.0f, b.y), IM_COL32(230, 230, 230, 255),
+                      labels[i].text.c_str());
     }
     // Nodes; a click selects the nearest one under the cursor.
     const ImVec2 mouse = ImGui::GetIO().MousePos;

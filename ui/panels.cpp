@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "ui/gl_texture.h"
+#include "ui/label_layout.h"
 #include "ui/panels.h"
 
 namespace sgf::ui {
@@ -162,8 +164,10 @@ void DrawEdgeLabels(const ViewerState& state, const pipeline::SceneSnapshot& sna
                     lo.y + static_cast<float>(layout.view_h));
     draw->PushClipRect(lo, hi, true);
     const bool selection = state.view.selected.value() != 0;
-    int drawn = 0;
+    std::vector<std::string> texts;
+    std::vector<LabelBox> boxes;
     for (const pipeline::SnapshotEdge& e : snap.edges) {
+        if (boxes.size() >= 200) break;  // candidates for the 40 drawn
         if (selection && e.from != state.view.selected && e.to != state.view.selected) continue;
         const int k = LabelPredicate(e, state.view.edge_threshold);
         if (!e.predicted || k < 0) continue;
@@ -179,12 +183,19 @@ void DrawEdgeLabels(const ViewerState& state, const pipeline::SceneSnapshot& sna
         const std::string text =
             fmt::format("{} {:.2f}", io::kPredicateNames[static_cast<std::size_t>(k)],
                         e.probs[static_cast<std::size_t>(k)]);
-        const ImVec2 at(lo.x + px->x(), lo.y + px->y());
         const ImVec2 size = ImGui::CalcTextSize(text.c_str());
-        draw->AddRectFilled(ImVec2(at.x - 2, at.y - 1),
-                            ImVec2(at.x + size.x + 2, at.y + size.y + 1), IM_COL32(0, 0, 0, 160));
-        draw->AddText(at, IM_COL32(255, 255, 255, 255), text.c_str());
-        if (++drawn >= 40) break;
+        boxes.push_back({lo.x + px->x() - 2, lo.y + px->y() - 1, size.x + 4, size.y + 2});
+        texts.push_back(text);
+    }
+    // Each inside the view and none over another; at most 40.
+    const std::vector<bool> shown = PlaceLabels(&boxes, {lo.x, lo.y, hi.x - lo.x, hi.y - lo.y});
+    int drawn = 0;
+    for (std::size_t i = 0; i < boxes.size() && drawn < 40; ++i) {
+        if (!shown[i]) continue;
+        const LabelBox& b = boxes[i];
+        draw->AddRectFilled(ImVec2(b.x, b.y), ImVec2(b.x + b.w, b.y + b.h), IM_COL32(0, 0, 0, 160));
+        draw->AddText(ImVec2(b.x + 2, b.y + 1), IM_COL32(255, 255, 255, 255), texts[i].c_str());
+        ++drawn;
     }
     draw->PopClipRect();
 }
