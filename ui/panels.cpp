@@ -179,7 +179,10 @@ void DrawEdgeLabels(const ViewerState& state, const pipeline::SceneSnapshot& sna
         const Eigen::Vector3f p =
             a->properties.centroid_m + (b->properties.centroid_m - a->properties.centroid_m) / 3.0f;
         const auto px = ProjectToView(view, p);
-        if (!px) continue;
+        // Only labels whose anchor is in the view: the clamp below would bring others in.
+        if (!px || px->x() < 0 || px->y() < 0 || px->x() >= hi.x - lo.x || px->y() >= hi.y - lo.y) {
+            continue;
+        }
         const std::string text =
             fmt::format("{} {:.2f}", io::kPredicateNames[static_cast<std::size_t>(k)],
                         e.probs[static_cast<std::size_t>(k)]);
