@@ -241,7 +241,9 @@ TEST(SynthCliTest, MalformedCoverageInSceneJsonIsNamedInOneLine) {
 TEST(SynthCliTest, SensorFileSetsTheSensorModelAndABadOneIsNamed) {
     const fs::path root = TempDir("sensor");
     const std::string good = (root / "sensor.json").string();
-    sgf::test::WriteText(good, R"({"noise_base_m": 0.004, "blur": true, "edge_width_px": 3})");
+    sgf::test::WriteText(
+        good,
+        R"({"noise_base_m": 0.004, "blur": true, "edge_width_px": 3, "glass_no_depth": true})");
     const fs::path out = root / "data";
     const Result r = RunSgfusion("synth --out " + out.string() + kSmall + " --sensor " + good);
     ASSERT_EQ(r.status, 0) << r.out;
@@ -253,6 +255,7 @@ TEST(SynthCliTest, SensorFileSetsTheSensorModelAndABadOneIsNamed) {
     EXPECT_EQ(sensor.at("edge_width_px"), 3);
     EXPECT_DOUBLE_EQ(sensor.at("max_range_m").get<double>(), 4.5);  // not in the file: default
     EXPECT_EQ(sensor.at("clean"), false);
+    EXPECT_EQ(sensor.at("glass_no_depth"), true);  // listed only when on
     // The same file with --clean: clean wins, the file's other values are kept.
     const fs::path clean = root / "clean";
     ASSERT_EQ(
