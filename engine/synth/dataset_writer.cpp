@@ -92,15 +92,12 @@ WalkScore ScoreWalk(const std::vector<Pose>& poses, int stride, const CameraIntr
     return score;
 }
 
-// The frame loop: render, measure, write. Plans the walk (CaptureParams::walk_candidates) into
-// `poses` and returns its coverage; `reach_seconds` gets the time of the reachable-view pass
-// and `choice_seconds` that of scoring the walks.
-std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams& params,
-                                        const SceneIdentity& identity, const fs::path& root,
-                                        std::vector<Pose>* poses_out, render::Mesh mesh,
-                                        render::Renderer& renderer, const FrameProgress& progress,
-                                        double* reach_seconds, double* choice_seconds,
-                                        int* chosen_walk) {
+// The frame loop: render, measure, write. Plans the walk (CaptureParams::walk_candidates) and
+// sets the result's poses, chosen_walk, coverage, reach_seconds (the reachable-view pass) and
+// choice_seconds (scoring the walks).
+void WriteFrames(const Scene& scene, const CaptureParams& params, const SceneIdentity& identity,
+                 const fs::path& root, render::Mesh mesh, render::Renderer& renderer,
+                 const FrameProgress& progress, SceneWriteResult* result) {
     const CameraIntrinsics k = KinectIntrinsics(params.width, params.height);
     KinectSensor sensor(params.sensor, k, Rng(identity.scene_seed).Fork(12).NextU64());
     CoverageParams coverage_params = params.coverage;
@@ -112,11 +109,11 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
     mesh.normals.clear();  // lighting is baked; the renderer draws unshaded
     const auto reach_start = std::chrono::steady_clock::now();
     coverage.MarkReachable(renderer, mesh, coverage_range);
-    *reach_seconds =
+    result->reach_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - reach_start).count();
 
     const Rng walk_rng = Rng(identity.scene_seed).Fork(11);
-    std::vector<Pose>& poses = *poses_out;
+    std::vector<Pose>& poses = result->poses;
     poses = GenerateTrajectory(scene, params.trajectory, Rng(walk_rng).NextU64());
     const auto choice_start = std::chrono::steady_clock::now();
     if (params.walk_candidates > 1) {
@@ -139,11 +136,11 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
             if (score.BetterThan(best)) {
                 best = score;
                 poses = std::move(candidate);
-                *chosen_walk = c;
+                result->chosen_walk = c;
             }
         }
     }
-    *choice_seconds =
+    result->choice_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - choice_start).count();
     // Glass drawn alone, to find where it is the nearest surface (SensorParams::glass_no_depth).
     // Coverage counts what the camera looked at, glass included, as it does for other dropouts.
@@ -171,7 +168,7 @@ std::vector<ObjectCoverage> WriteFrames(const Scene& scene, const CaptureParams&
         sensor.Advance(1.0 / params.trajectory.fps);
         if (progress) progress(f + 1, frames);
     }
-    return coverage.Report();
+    result->coverage = coverage.Report();
 }
 
 }  // namespace
@@ -275,9 +272,7 @@ SceneWriteResult WriteSceneFolder(const Scene& scene, const CaptureParams& param
     SceneWriteResult result;
     if (frames > 0) {
         const auto start = std::chrono::steady_clock::now();
-        result.coverage = WriteFrames(scene, params, identity, tmp, &result.poses, std::move(lit),
-                                      *renderer, progress, &result.reach_seconds,
-                                      &result.choice_seconds, &result.chosen_walk);
+        WriteFrames(scene, params, identity, tmp, std::move(lit), *renderer, progress, &result);
         result.walk_length_m = WalkLength(result.poses);
         result.frames = static_cast<int>(result.poses.size());
         result.frame_seconds =
