@@ -215,32 +215,30 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
         outgoing[key.first].push_back(key.second);
     }
 
+    // One hop: `edges` gains every edge at a node of `nodes`, then `nodes` their targets.
+    const auto widen = [&](std::set<SegmentId>* nodes, std::set<SegmentPair>* edges) {
+        for (SegmentId id : *nodes) {
+            for (SegmentId from : incoming_[id]) edges->insert({from, id});
+            for (SegmentId to : outgoing[id]) edges->insert({id, to});
+        }
+        for (const auto& key : *edges) nodes->insert(key.second);
+    };
+
     // GNN layers: an edge is recomputed when its own features or an end's changed; a node when
     // its features, an incoming edge's or (first layer) its set of incoming edges changed.
     for (int l = 0; l < layers; ++l) {
         const auto t = Clock::now();
         std::set<SegmentPair> layer_edges = changed_edges;
-        for (SegmentId id : changed_nodes) {
-            for (SegmentId from : incoming_[id]) layer_edges.insert({from, id});
-            for (SegmentId to : outgoing[id]) layer_edges.insert({id, to});
-        }
         std::set<SegmentId> layer_nodes = changed_nodes;
+        widen(&layer_nodes, &layer_edges);
         if (l == 0) layer_nodes.insert(regather.begin(), regather.end());
-        for (const auto& key : layer_edges) layer_nodes.insert(key.second);
         RunLayer(l, Sorted(layer_nodes), Sorted(layer_edges), changed_edges, &out.stats);
         out.stats.layer_nodes[static_cast<std::size_t>(l)] = static_cast<int>(layer_nodes.size());
         out.stats.layer_edges[static_cast<std::size_t>(l)] = static_cast<int>(layer_edges.size());
         out.stats.layer_ms[static_cast<std::size_t>(l)] = MsSince(t);
         changed_nodes = std::move(layer_nodes);
         changed_edges = std::move(layer_edges);
-        // The same widening for the unchanged feeds, without computing anything.
-        std::set<SegmentPair> reach_edges = repeat_edges;
-        for (SegmentId id : repeat_nodes) {
-            for (SegmentId from : incoming_[id]) reach_edges.insert({from, id});
-            for (SegmentId to : outgoing[id]) reach_edges.insert({id, to});
-        }
-        for (const auto& key : reach_edges) repeat_nodes.insert(key.second);
-        repeat_edges = std::move(reach_edges);
+        widen(&repeat_nodes, &repeat_edges);  // the unchanged feeds' reach, computing nothing
     }
 
     // Heads for what changed at the last layer.
