@@ -154,9 +154,8 @@ void ForwardDct8(float* d, int stride) {
 }
 
 int BitLength(int v) {
-    int n = 0;
-    for (v = std::abs(v); v; v >>= 1) ++n;
-    return n;
+    const auto a = static_cast<unsigned>(std::abs(v));
+    return a == 0 ? 0 : 32 - __builtin_clz(a);
 }
 
 // Transforms, quantises and Huffman-codes one level-shifted 8x8 block; returns its DC.
@@ -166,8 +165,10 @@ int CodeBlock(Writer& w, float* block, const std::array<float, 64>& divisors, in
     for (int c = 0; c < 8; ++c) ForwardDct8(block + c, 8);
     std::array<int, 64> q{};
     for (int k = 0; k < 64; ++k) {
+        // Rounds half away from zero: v + 0.5 or v - 0.5, then truncation. Without a branch,
+        // whose sign the coefficients make unpredictable.
         const float v = block[kZigzag[k]] * divisors[kZigzag[k]];
-        q[k] = static_cast<int>(v < 0.0f ? v - 0.5f : v + 0.5f);
+        q[k] = static_cast<int>(v + std::copysign(0.5f, v));
     }
     const int diff = q[0] - prev_dc;
     const int dc_size = BitLength(diff);
