@@ -61,6 +61,10 @@ nlohmann::json QualityJson(const eval::SegmentQuality& q) {
             {"instances", q.instances.size()}};
 }
 
+std::string ClassName(int class_id) {
+    return std::string(io::kClassNames[static_cast<std::size_t>(class_id)]);
+}
+
 // The under-segmented segments of one scene, each with its instances (id, class, surfels).
 nlohmann::json MixedJson(const eval::SegmentQuality& q) {
     nlohmann::json out = nlohmann::json::array();
@@ -68,12 +72,34 @@ nlohmann::json MixedJson(const eval::SegmentQuality& q) {
         nlohmann::json instances = nlohmann::json::array();
         for (const eval::MixedSegment::Part& p : m.instances) {
             instances.push_back({{"instance", p.instance},
-                                 {"class", io::kClassNames[static_cast<std::size_t>(p.class_id)]},
+                                 {"class", ClassName(p.class_id)},
                                  {"surfels", p.surfels}});
         }
         out.push_back({{"segment", m.segment}, {"surfels", m.surfels}, {"instances", instances}});
     }
     return out;
+}
+
+// The mixed segments of every scene by the two classes they join, most first.
+nlohmann::json MixedByClassesJson(const std::vector<eval::MixedClassPair>& pairs) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const eval::MixedClassPair& p : pairs) {
+        out.push_back({{"classes", {ClassName(p.class_a), ClassName(p.class_b)}},
+                       {"segments", p.segments},
+                       {"surfels", p.surfels}});
+    }
+    return out;
+}
+
+void PrintMixedByClasses(const std::vector<eval::MixedClassPair>& pairs) {
+    if (pairs.empty()) return;
+    std::cout << "mixed segments by the classes of their two largest instances:\n"
+              << fmt::format("  {:<34} {:>8} {:>9}\n", "classes", "segments", "surfels");
+    for (const eval::MixedClassPair& p : pairs) {
+        std::cout << fmt::format("  {:<34} {:>8} {:>9}\n",
+                                 ClassName(p.class_a) + " + " + ClassName(p.class_b), p.segments,
+                                 p.surfels);
+    }
 }
 
 std::string QualityLine(const std::string& name, const eval::SegmentQuality& q) {
@@ -256,8 +282,11 @@ int RunEval(EvalArgs args) {
     }
     const eval::SegmentQuality all = eval::Combine(per_scene);
     std::cout << QualityLine("all", all) << "\n";
+    const std::vector<eval::MixedClassPair> mixed = eval::MixedByClasses(per_scene);
+    PrintMixedByClasses(mixed);
     if (!args.json_path.empty()) {
         nlohmann::json j = QualityJson(all);
+        j["mixed_by_classes"] = MixedByClassesJson(mixed);
         j["scenes"] = scenes;
         io::WriteFileAtomic(args.json_path, j.dump(2) + "\n");
     }

@@ -129,4 +129,25 @@ SegmentQuality Combine(const std::vector<SegmentQuality>& scenes) {
     return all;
 }
 
+std::vector<MixedClassPair> MixedByClasses(const std::vector<SegmentQuality>& scenes) {
+    std::map<std::pair<int, int>, MixedClassPair> pairs;
+    for (const SegmentQuality& s : scenes) {
+        for (const MixedSegment& m : s.mixed) {
+            SGF_ASSERT(m.instances.size() >= 2);  // a second instance made it mixed
+            const int a = m.instances[0].class_id, b = m.instances[1].class_id;
+            MixedClassPair& p = pairs[{std::min(a, b), std::max(a, b)}];
+            p.class_a = std::min(a, b);
+            p.class_b = std::max(a, b);
+            ++p.segments;
+            p.surfels += m.surfels;
+        }
+    }
+    std::vector<MixedClassPair> out;
+    for (const auto& [key, p] : pairs) out.push_back(p);
+    std::stable_sort(out.begin(), out.end(), [](const MixedClassPair& x, const MixedClassPair& y) {
+        return x.segments != y.segments ? x.segments > y.segments : x.surfels > y.surfels;
+    });
+    return out;
+}
+
 }  // namespace sgf::eval

@@ -68,4 +68,17 @@ SegmentQuality EvaluateSegments(const GtSurface& gt, const std::vector<Eigen::Ve
 /// segmentation by segments, coverage by instances.
 SegmentQuality Combine(const std::vector<SegmentQuality>& scenes);
 
+/// Under-segmented segments that join the same two classes (those of their two largest
+/// instances; class_a <= class_b, equal for two objects of one class).
+struct MixedClassPair {
+    int class_a = 0;
+    int class_b = 0;
+    std::size_t segments = 0;
+    std::size_t surfels = 0;  ///< assigned surfels of those segments
+};
+
+/// The mixed segments of `scenes` grouped by MixedClassPair: most segments first, then most
+/// surfels, then by class ids.
+std::vector<MixedClassPair> MixedByClasses(const std::vector<SegmentQuality>& scenes);
+
 }  // namespace sgf::eval

@@ -50,6 +50,17 @@ TEST(EvalSegmentsCliTest, SmallGeneratedSceneMeetsLooseBounds) {
     EXPECT_LE(under, 0.30) << eval.out;
     EXPECT_GE(coverage, 0.70) << eval.out;
     EXPECT_GE(j.at("segments").get<int>(), 5) << eval.out;
+    // The mixed segments by the classes they join add up to the under-segmented share.
+    std::size_t mixed = 0, listed = 0;
+    for (const auto& pair : j.at("mixed_by_classes")) {
+        ASSERT_EQ(pair.at("classes").size(), 2u) << pair.dump();
+        listed += pair.at("segments").get<std::size_t>();
+    }
+    for (const auto& scene : j.at("scenes")) mixed += scene.at("mixed_segments").size();
+    EXPECT_EQ(listed, mixed) << j.dump(2);
+    EXPECT_NEAR(under, static_cast<double>(mixed) / j.at("segments").get<double>(), 1e-9);
+    EXPECT_EQ(eval.out.find("mixed segments by the classes") != std::string::npos, mixed > 0)
+        << eval.out;
     fs::remove_all(dir);
 }
 

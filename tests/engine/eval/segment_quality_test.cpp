@@ -77,5 +77,34 @@ TEST(SegmentQualityTest, CombineWeightsBySurfelsAndSegments) {
     EXPECT_EQ(all.surfels, 400u);
 }
 
+// The mixed segments of several scenes, counted by the classes they join: a table (class 6)
+// with a chair (4) in two scenes, a table with a table in one.
+TEST(SegmentQualityTest, MixedSegmentsAreCountedByTheClassesTheyJoin) {
+    const GtSurface gt = TwoPlanes();
+    std::vector<Eigen::Vector3f> p;
+    std::vector<std::int64_t> seg;
+    // Segment 10: 300 surfels on instance 1 (table), 200 on instance 2 (chair).
+    for (int i = 0; i < 300; ++i) p.push_back({0.002f * i, 0.1f, 0}), seg.push_back(10);
+    for (int i = 0; i < 200; ++i) p.push_back({2.0f + 0.002f * i, 0.1f, 0}), seg.push_back(10);
+    const SegmentQuality mixed = EvaluateSegments(gt, p, seg);
+    ASSERT_EQ(mixed.mixed.size(), 1u);
+    SegmentQuality two_tables;  // as EvaluateSegments reports one, largest instance first
+    two_tables.mixed.push_back({7, 90, {{5, 6, 60}, {8, 6, 30}}});
+    const SegmentQuality pure = EvaluateSegments(gt, {{0.1f, 0.1f, 0}}, {3});
+    ASSERT_TRUE(pure.mixed.empty());
+
+    const std::vector<MixedClassPair> pairs = MixedByClasses({mixed, pure, two_tables, mixed});
+    ASSERT_EQ(pairs.size(), 2u);
+    EXPECT_EQ(pairs[0].class_a, 4);  // chair + table, the smaller id first
+    EXPECT_EQ(pairs[0].class_b, 6);
+    EXPECT_EQ(pairs[0].segments, 2u);
+    EXPECT_EQ(pairs[0].surfels, 1000u);
+    EXPECT_EQ(pairs[1].class_a, 6);
+    EXPECT_EQ(pairs[1].class_b, 6);
+    EXPECT_EQ(pairs[1].segments, 1u);
+    EXPECT_EQ(pairs[1].surfels, 90u);
+    EXPECT_TRUE(MixedByClasses({pure}).empty());
+}
+
 }  // namespace
 }  // namespace sgf::eval
