@@ -46,6 +46,8 @@ struct GnnBench {
     std::vector<double> full_ms;                     // full recompute, per compared update
     std::vector<double> full_frames;
     std::vector<double> compared_update_ms;  // the incremental update of those
+    // Multiply-adds of the network's matrix products of the same pairs (UpdateStats)
+    std::vector<double> full_products, compared_update_products;
     int thread_frames = 0;
     double thread_wall_s = 0.0;
     std::size_t thread_updates = 0;
@@ -102,11 +104,12 @@ double Mean(const std::vector<double>& v) {
 
 /// The network's part of the report: JSON and the paper's table as text.
 void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
-    std::vector<double> total, nodes, edges, unchanged;
+    std::vector<double> total, nodes, edges, unchanged, products;
     std::vector<double> count[5], ms[5];
     for (const pipeline::GnnUpdateRecord& u : g.updates) {
         const gnn::UpdateStats& s = u.stats;
         total.push_back(s.total_ms);
+        products.push_back(static_cast<double>(s.multiply_adds));
         nodes.push_back(s.nodes);
         edges.push_back(s.edges);
         count[0].push_back(s.node_features);
@@ -136,6 +139,14 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
             steady_update_sum += g.compared_update_ms[k];
         }
     }
+    // The same ratios of the matrix products: the compute the cache saves, free of timing
+    // noise and of bookkeeping.
+    std::vector<double> product_ratio, product_steady;
+    for (std::size_t k = 0; k < g.full_products.size(); ++k) {
+        if (g.compared_update_products[k] <= 0.0) continue;
+        product_ratio.push_back(g.full_products[k] / g.compared_update_products[k]);
+        if (2 * k >= g.full_products.size()) product_steady.push_back(product_ratio.back());
+    }
     // The graph grows over the sequence: the update median of each third of the updates.
     const std::array<double, 3> thirds = pipeline::ThirdMedians(total);
     const double total_ratio = update_sum > 0.0 ? full_sum / update_sum : 0.0;
@@ -152,25 +163,30 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
     const double thread_fps =
         g.thread_wall_s > 0.0 ? static_cast<double>(g.thread_frames) / g.thread_wall_s : 0.0;
     (*json)["fps"] = thread_fps;
-    (*json)["gnn"] = {{"updates", g.updates.size()},
-                      {"graph_nodes_median", pipeline::Quantile(nodes, 0.5)},
-                      {"graph_edges_median", pipeline::Quantile(edges, 0.5)},
-                      {"update_median_ms", pipeline::Quantile(total, 0.5)},
-                      {"update_p95_ms", pipeline::Quantile(total, 0.95)},
-                      {"update_ms_thirds", {thirds[0], thirds[1], thirds[2]}},
-                      {"full_median_ms", pipeline::Quantile(g.full_ms, 0.5)},
-                      {"full_vs_update_median", pipeline::Quantile(ratio, 0.5)},
-                      {"full_vs_update_steady_median", pipeline::Quantile(steady, 0.5)},
-                      {"full_vs_update_total", total_ratio},
-                      {"full_vs_update_steady_total", steady_total_ratio},
-                      {"per_update", table},
-                      {"fed_unchanged_mean", Mean(unchanged)},
-                      {"thread",
-                       {{"frames", g.thread_frames},
-                        {"wall_s", g.thread_wall_s},
-                        {"fps", thread_fps},
-                        {"updates", g.thread_updates},
-                        {"discarded_stale", g.thread_discarded}}}};
+    (*json)["gnn"] = {
+        {"updates", g.updates.size()},
+        {"graph_nodes_median", pipeline::Quantile(nodes, 0.5)},
+        {"graph_edges_median", pipeline::Quantile(edges, 0.5)},
+        {"update_median_ms", pipeline::Quantile(total, 0.5)},
+        {"update_p95_ms", pipeline::Quantile(total, 0.95)},
+        {"update_ms_thirds", {thirds[0], thirds[1], thirds[2]}},
+        {"full_median_ms", pipeline::Quantile(g.full_ms, 0.5)},
+        {"full_vs_update_median", pipeline::Quantile(ratio, 0.5)},
+        {"full_vs_update_steady_median", pipeline::Quantile(steady, 0.5)},
+        {"full_vs_update_total", total_ratio},
+        {"full_vs_update_steady_total", steady_total_ratio},
+        {"update_multiply_adds_mean", Mean(products)},
+        {"full_multiply_adds_mean", Mean(g.full_products)},
+        {"full_vs_update_products_median", pipeline::Quantile(product_ratio, 0.5)},
+        {"full_vs_update_products_steady_median", pipeline::Quantile(product_steady, 0.5)},
+        {"per_update", table},
+        {"fed_unchanged_mean", Mean(unchanged)},
+        {"thread",
+         {{"frames", g.thread_frames},
+          {"wall_s", g.thread_wall_s},
+          {"fps", thread_fps},
+          {"updates", g.thread_updates},
+          {"discarded_stale", g.thread_discarded}}}};
     *text += fmt::format(
         "network updates (inline, same core): {} updates, graph median {:.0f} nodes / {:.0f} "
         "directed edges\n  {:<20} {:>10} {:>9}\n{}"
@@ -179,13 +195,17 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         " {:.2f} ms)\n"
         "  full recompute       median {:.2f} ms ({} compared; full / incremental median {:.1f}x,"
         " steady state {:.1f}x; in total {:.1f}x, steady state {:.1f}x)\n"
+        "  matrix products      update mean {:.1f} M multiply-adds, full recompute mean {:.1f} M"
+        " (full / incremental median {:.1f}x, steady state {:.1f}x)\n"
         "end to end with the GNN thread: {:.1f} fps ({} frames in {:.1f} s, {} updates)\n",
         g.updates.size(), pipeline::Quantile(nodes, 0.5), pipeline::Quantile(edges, 0.5),
         "per update", "computed", "ms (mean)", rows, Mean(unchanged),
         pipeline::Quantile(total, 0.5), pipeline::Quantile(total, 0.95), thirds[0], thirds[1],
         thirds[2], pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(),
         pipeline::Quantile(ratio, 0.5), pipeline::Quantile(steady, 0.5), total_ratio,
-        steady_total_ratio, thread_fps, g.thread_frames, g.thread_wall_s, g.thread_updates);
+        steady_total_ratio, 1e-6 * Mean(products), 1e-6 * Mean(g.full_products),
+        pipeline::Quantile(product_ratio, 0.5), pipeline::Quantile(product_steady, 0.5), thread_fps,
+        g.thread_frames, g.thread_wall_s, g.thread_updates);
 }
 
 /// Prediction time over the sequence (the paper's runtime figure).
@@ -293,9 +313,13 @@ int RunBench(const BenchArgs& args) {
         if (!gnn_bench || r.updates().size() == seen) return;
         seen = r.updates().size();
         if ((seen - 1) % static_cast<std::size_t>(args.full_every) != 0) return;
-        gnn_bench->full_ms.push_back(r.RecomputeCached().stats.total_ms);
+        const gnn::UpdateStats full = r.RecomputeCached().stats;
+        const gnn::UpdateStats& update = r.updates().back().stats;
+        gnn_bench->full_ms.push_back(full.total_ms);
         gnn_bench->full_frames.push_back(r.updates().back().frame);
-        gnn_bench->compared_update_ms.push_back(r.updates().back().stats.total_ms);
+        gnn_bench->compared_update_ms.push_back(update.total_ms);
+        gnn_bench->full_products.push_back(static_cast<double>(full.multiply_adds));
+        gnn_bench->compared_update_products.push_back(static_cast<double>(update.multiply_adds));
     };
     pipeline::SequenceRunResult run;
     {

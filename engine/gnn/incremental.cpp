@@ -67,6 +67,7 @@ void IncrementalPredictor::AppendCached(const std::set<SegmentId>& node_ids,
 
 UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
     const auto start = Clock::now();
+    const std::int64_t products_before = Model::ThreadMultiplyAdds();
     const int layers = model_->config().layers;
     UpdateOutput out;
     out.graph_version = in.graph_version;
@@ -276,6 +277,7 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
     AppendCached(repeat_nodes, repeat_edges, &out);
     out.stats.nodes = static_cast<int>(nodes_.size());
     out.stats.edges = static_cast<int>(edges_.size());
+    out.stats.multiply_adds = Model::ThreadMultiplyAdds() - products_before;
     out.stats.total_ms = MsSince(start);
     return out;
 }
@@ -438,7 +440,9 @@ graph::GraphSample IncrementalPredictor::CachedGraph() const {
 UpdateOutput IncrementalPredictor::Recompute() const {
     const auto start = Clock::now();
     const graph::GraphSample s = CachedGraph();
+    const std::int64_t products_before = Model::ThreadMultiplyAdds();
     const Prediction p = model_->Predict(s);
+    const std::int64_t products = Model::ThreadMultiplyAdds() - products_before;
     UpdateOutput out;
     out.nodes = s.node_ids;
     out.class_probs = p.class_probs;
@@ -452,6 +456,7 @@ UpdateOutput IncrementalPredictor::Recompute() const {
     out.stats.layer_nodes.assign(static_cast<std::size_t>(layers), out.stats.nodes);
     out.stats.layer_edges.assign(static_cast<std::size_t>(layers), out.stats.edges);
     out.stats.layer_ms.assign(static_cast<std::size_t>(layers), 0.0);
+    out.stats.multiply_adds = products;
     out.stats.total_ms = MsSince(start);
     return out;
 }

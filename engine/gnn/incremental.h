@@ -52,6 +52,9 @@ struct UpdateStats {
     /// Per GNN layer, the incoming messages the node half took from the cache instead of
     /// computing them (Model::PerEdgeMessages() only): edges outside layer_edges.
     std::vector<int> layer_messages_reused;
+    /// Multiply-adds of the network's matrix products in this update (Model::ThreadMultiplyAdds):
+    /// its compute, free of timing noise.
+    std::int64_t multiply_adds = 0;
     double node_ms = 0.0;          ///< level-0 node features
     double edge_ms = 0.0;          ///< level-0 edge features
     std::vector<double> layer_ms;  ///< per GNN layer

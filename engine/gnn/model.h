@@ -100,6 +100,10 @@ public:
     const std::string& metadata() const;
     std::int64_t ParameterCount() const;
 
+    /// Multiply-adds of the matrix products (linear layers, 1x1 convolutions) that this thread
+    /// has run through any network so far; the difference over a call is that call's compute.
+    static std::int64_t ThreadMultiplyAdds();
+
     /// LibTorch intra-op threads for this process (and OpenBLAS, when it is the BLAS).
     static void SetThreads(int threads);
 

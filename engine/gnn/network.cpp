@@ -187,6 +187,24 @@ namespace {
 
 namespace F = torch::nn::functional;
 
+/// Multiply-adds of the matrix products this thread has run through a network: linear layers,
+/// 1x1 convolutions and the split first layers (Model::ThreadMultiplyAdds).
+thread_local std::int64_t t_multiply_adds = 0;
+
+/// `layer` (Linear on [..., in], or Conv1d with kernel 1 on [N, in, P]) applied to `x`, counted:
+/// each input value meets every output channel once.
+template <typename Layer>
+torch::Tensor Apply(Layer& layer, const torch::Tensor& x) {
+    t_multiply_adds += x.numel() * layer->weight.size(0);
+    return layer->forward(x);
+}
+
+/// a [m, k] x b [k, n], counted.
+torch::Tensor Product(const torch::Tensor& a, const torch::Tensor& b) {
+    t_multiply_adds += a.numel() * b.size(1);
+    return torch::mm(a, b);
+}
+
 /// Max over the rows of `src` that share a target index (rows with no source stay 0).
 torch::Tensor ScatterMax(const torch::Tensor& src, const torch::Tensor& index, std::int64_t n) {
     std::vector<std::int64_t> shape(src.sizes().begin(), src.sizes().end());
@@ -229,11 +247,11 @@ MlpImpl::MlpImpl(const std::vector<int>& sizes, bool relu_last) : relu_last_(rel
     }
 }
 
-torch::Tensor MlpImpl::forward(torch::Tensor x) { return AfterFirst(layers_.front()->forward(x)); }
+torch::Tensor MlpImpl::forward(torch::Tensor x) { return AfterFirst(Apply(layers_.front(), x)); }
 
 torch::Tensor MlpImpl::AfterFirst(torch::Tensor x) {
     for (std::size_t k = 0; k < layers_.size(); ++k) {
-        if (k > 0) x = layers_[k]->forward(x);
+        if (k > 0) x = Apply(layers_[k], x);
         if (k + 1 < layers_.size() || relu_last_) x = torch::relu(x);
     }
     return x;
@@ -246,9 +264,9 @@ PointNetImpl::PointNetImpl(int in_channels, int out_dim) {
 }
 
 torch::Tensor PointNetImpl::Chunk(const torch::Tensor& points) {
-    torch::Tensor h = torch::relu(c1_->forward(points));
-    h = torch::relu(c2_->forward(h));
-    h = c3_->forward(h);
+    torch::Tensor h = torch::relu(Apply(c1_, points));
+    h = torch::relu(Apply(c2_, h));
+    h = Apply(c3_, h);
     return std::get<0>(h.max(2));
 }
 
@@ -318,10 +336,10 @@ torch::Tensor GnnLayerImpl::EdgeMessages(const torch::Tensor& node, const torch:
     const std::int64_t dh = c_.node_dim / c_.heads;
     if (c_.attention == Attention::kFat) {
         // Query and value are per node: computed once per node, then gathered per edge.
-        const torch::Tensor q = query_->forward(node).index_select(0, to).view({e, h, dh});
-        const torch::Tensor k = key_->forward(edge).view({e, h, dh});
+        const torch::Tensor q = Apply(query_, node).index_select(0, to).view({e, h, dh});
+        const torch::Tensor k = Apply(key_, edge).view({e, h, dh});
         const torch::Tensor a = torch::softmax(attention_mlp_->forward(torch::cat({q, k}, -1)), -1);
-        const torch::Tensor v = value_->forward(node).index_select(0, from).view({e, h, dh});
+        const torch::Tensor v = Apply(value_, node).index_select(0, from).view({e, h, dh});
         return (a * v).view({e, h * dh});
     }
     SGF_ASSERT(c_.attention == Attention::kNone);
@@ -343,18 +361,18 @@ torch::Tensor GnnLayerImpl::Messages(const torch::Tensor& node, const torch::Ten
             return ScatterMax(EdgeMessages(node, edge, from, to), to, n);
         case Attention::kSdpa: {
             const torch::Tensor src = torch::cat({node.index_select(0, from), edge}, -1);
-            const torch::Tensor q = query_->forward(node.index_select(0, to)).view({e, h, dh});
-            const torch::Tensor k = key_->forward(src).view({e, h, dh});
-            const torch::Tensor v = value_->forward(src).view({e, h, dh});
+            const torch::Tensor q = Apply(query_, node.index_select(0, to)).view({e, h, dh});
+            const torch::Tensor k = Apply(key_, src).view({e, h, dh});
+            const torch::Tensor v = Apply(value_, src).view({e, h, dh});
             const torch::Tensor score = (q * k).sum(-1) / std::sqrt(static_cast<double>(dh));
             const torch::Tensor alpha = ScatterSoftmax(score, to, n);
             return ScatterSum((alpha.unsqueeze(-1) * v).view({e, h * dh}), to, n);
         }
         case Attention::kGat: {
-            const torch::Tensor wv = value_->forward(node);
+            const torch::Tensor wv = Apply(value_, node);
             const torch::Tensor wi = wv.index_select(0, to).view({e, h, dh});
             const torch::Tensor wj = wv.index_select(0, from).view({e, h, dh});
-            const torch::Tensor we = key_->forward(edge).view({e, h, dh});
+            const torch::Tensor we = Apply(key_, edge).view({e, h, dh});
             const torch::Tensor score =
                 F::leaky_relu((torch::cat({wi, wj, we}, -1) * gat_vector_.unsqueeze(0)).sum(-1),
                               F::LeakyReLUFuncOptions().negative_slope(0.2));
@@ -372,7 +390,7 @@ torch::Tensor GnnLayerImpl::UpdateEdges(const torch::Tensor& node, const torch::
 
 torch::Tensor GnnLayerImpl::EdgeTerm(const torch::Tensor& edge) {
     const torch::Tensor& w = edge_mlp_->first()->weight;
-    return torch::mm(edge, w.narrow(1, c_.node_dim, c_.edge_dim).t());
+    return Product(edge, w.narrow(1, c_.node_dim, c_.edge_dim).t());
 }
 
 torch::Tensor GnnLayerImpl::UpdateEdgesFromTerm(const torch::Tensor& node,
@@ -387,8 +405,8 @@ torch::Tensor GnnLayerImpl::UpdateEdgesFromTerm(const torch::Tensor& node,
     const std::int64_t dn = node.size(1), de = c_.edge_dim;
     const torch::Tensor& w = first->weight;
     const torch::Tensor h =
-        torch::mm(node, w.narrow(1, 0, dn).t()).index_select(0, from) + edge_term +
-        torch::mm(node, w.narrow(1, dn + de, dn).t()).index_select(0, to) + first->bias;
+        Product(node, w.narrow(1, 0, dn).t()).index_select(0, from) + edge_term +
+        Product(node, w.narrow(1, dn + de, dn).t()).index_select(0, to) + first->bias;
     return edge_mlp_->AfterFirst(h);
 }
 
@@ -824,6 +842,8 @@ std::int64_t Model::ParameterCount() const {
     for (const torch::Tensor& t : impl_->net->parameters()) n += t.numel();
     return n;
 }
+
+std::int64_t Model::ThreadMultiplyAdds() { return t_multiply_adds; }
 
 void Model::SetThreads(int threads) {
     torch::set_num_threads(std::max(1, threads));

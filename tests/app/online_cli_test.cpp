@@ -172,6 +172,13 @@ TEST(OnlineCliTest, BenchWithTheNetworkComparesUpdatesWithFullRecomputes) {
         ASSERT_TRUE(gnn.at("per_update").contains(row)) << row;
         EXPECT_GE(gnn.at("per_update").at(row).at("computed_mean").get<double>(), 0.0) << row;
     }
+    // The matrix products: an update multiplies less than a full recompute of its graph.
+    const double update_products = gnn.at("update_multiply_adds_mean").get<double>();
+    EXPECT_GT(update_products, 0.0);
+    EXPECT_GT(gnn.at("full_multiply_adds_mean").get<double>(), update_products);
+    EXPECT_GT(gnn.at("full_vs_update_products_median").get<double>(), 1.0);
+    EXPECT_GT(gnn.at("full_vs_update_products_steady_median").get<double>(), 1.0);
+    EXPECT_NE(r.out.find("matrix products"), std::string::npos) << r.out;
     // Feature reuse: fewer node features per update than nodes in the graph.
     EXPECT_LT(gnn.at("per_update").at("node_features").at("computed_mean").get<double>(),
               gnn.at("graph_nodes_median").get<double>());

@@ -93,6 +93,10 @@ TEST_P(IncrementalAttentionTest, UpdatesEqualAFullForwardPassOfTheSameGraph) {
     UpdateOutput out = predictor.Update(Input(ids, chain.edges, Rows(chain.nodes, all)));
     EXPECT_EQ(out.nodes.size(), static_cast<std::size_t>(n));
     EXPECT_LE(MaxDifference(predictor.Current(), predictor.Recompute()), 1e-5);
+    // Every node has edges, so the pieces multiply exactly what a full forward pass does.
+    const std::int64_t full_products = predictor.Recompute().stats.multiply_adds;
+    EXPECT_GT(full_products, 0);
+    EXPECT_EQ(out.stats.multiply_adds, full_products);
 
     // 2. Node 5 (row 4) seen again with other points: only what lies within two hops changes.
     const graph::GraphSample other = ToyGraph(n, 40, 99);
@@ -102,6 +106,8 @@ TEST_P(IncrementalAttentionTest, UpdatesEqualAFullForwardPassOfTheSameGraph) {
     for (SegmentId id : out.nodes) EXPECT_LE(std::abs(static_cast<int>(id.value()) - 5), 4) << id;
     EXPECT_LT(out.nodes.size(), static_cast<std::size_t>(n));
     EXPECT_LE(MaxDifference(predictor.Current(), predictor.Recompute()), 1e-5);
+    EXPECT_GT(out.stats.multiply_adds, 0);
+    EXPECT_LT(out.stats.multiply_adds, full_products / 2);
     // The first layer's node half needs the messages of every incoming edge of nodes 3-7;
     // those from nodes outside 3-7 did not change and come from the cache.
     ASSERT_EQ(out.stats.layer_messages_reused.size(), 2u);
@@ -121,6 +127,7 @@ TEST_P(IncrementalAttentionTest, UpdatesEqualAFullForwardPassOfTheSameGraph) {
     EXPECT_EQ(out.stats.edge_features, 0);
     EXPECT_EQ(out.stats.layer_nodes, std::vector<int>(2, 0));
     EXPECT_EQ(out.stats.class_predictions, 0);
+    EXPECT_EQ(out.stats.multiply_adds, 0);
     EXPECT_EQ(out.nodes, step2.nodes);
     EXPECT_EQ(out.edges, step2.edges);
     EXPECT_EQ(MaxDifference(out, step2), 0.0);
