@@ -102,6 +102,32 @@ double Mean(const std::vector<double>& v) {
     return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
+/// Full recompute against incremental update over the compared pairs, per pair and in total,
+/// over all of them and over the second half (the steady state).
+struct Comparison {
+    std::vector<double> ratio, steady;
+    double total = 0.0, steady_total = 0.0;  // sum of the full ones over that of the updates
+};
+
+Comparison Compare(const std::vector<double>& full, const std::vector<double>& update) {
+    Comparison c;
+    double full_sum = 0.0, update_sum = 0.0, steady_full_sum = 0.0, steady_update_sum = 0.0;
+    for (std::size_t k = 0; k < full.size(); ++k) {
+        if (update[k] <= 0.0) continue;
+        c.ratio.push_back(full[k] / update[k]);
+        full_sum += full[k];
+        update_sum += update[k];
+        if (2 * k >= full.size()) {
+            c.steady.push_back(c.ratio.back());
+            steady_full_sum += full[k];
+            steady_update_sum += update[k];
+        }
+    }
+    c.total = update_sum > 0.0 ? full_sum / update_sum : 0.0;
+    c.steady_total = steady_update_sum > 0.0 ? steady_full_sum / steady_update_sum : 0.0;
+    return c;
+}
+
 /// The network's part of the report: JSON and the paper's table as text.
 void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
     std::vector<double> total, nodes, edges, unchanged, products;
@@ -124,34 +150,12 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         count[4].push_back(s.class_predictions + s.predicate_predictions);
         ms[4].push_back(s.heads_ms);
     }
-    // Steady state: the second half of the compared updates. Per update, full / incremental;
-    // and the cost of all of them, the sum of the full recomputes over that of the updates.
-    std::vector<double> ratio, steady;
-    double full_sum = 0.0, update_sum = 0.0, steady_full_sum = 0.0, steady_update_sum = 0.0;
-    for (std::size_t k = 0; k < g.full_ms.size(); ++k) {
-        if (g.compared_update_ms[k] <= 0.0) continue;
-        ratio.push_back(g.full_ms[k] / g.compared_update_ms[k]);
-        full_sum += g.full_ms[k];
-        update_sum += g.compared_update_ms[k];
-        if (2 * k >= g.full_ms.size()) {
-            steady.push_back(ratio.back());
-            steady_full_sum += g.full_ms[k];
-            steady_update_sum += g.compared_update_ms[k];
-        }
-    }
-    // The same ratios of the matrix products: the compute the cache saves, free of timing
-    // noise and of bookkeeping.
-    std::vector<double> product_ratio, product_steady;
-    for (std::size_t k = 0; k < g.full_products.size(); ++k) {
-        if (g.compared_update_products[k] <= 0.0) continue;
-        product_ratio.push_back(g.full_products[k] / g.compared_update_products[k]);
-        if (2 * k >= g.full_products.size()) product_steady.push_back(product_ratio.back());
-    }
+    const Comparison timed = Compare(g.full_ms, g.compared_update_ms);
+    // The same for the matrix products: the compute the cache saves, free of timing noise and
+    // of bookkeeping.
+    const Comparison products_saved = Compare(g.full_products, g.compared_update_products);
     // The graph grows over the sequence: the update median of each third of the updates.
     const std::array<double, 3> thirds = pipeline::ThirdMedians(total);
-    const double total_ratio = update_sum > 0.0 ? full_sum / update_sum : 0.0;
-    const double steady_total_ratio =
-        steady_update_sum > 0.0 ? steady_full_sum / steady_update_sum : 0.0;
     static const char* kRows[5] = {"node_features", "edge_features", "gnn_layer_1", "gnn_layer_2",
                                    "predictions"};
     nlohmann::json table = nlohmann::json::object();
@@ -171,14 +175,14 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         {"update_p95_ms", pipeline::Quantile(total, 0.95)},
         {"update_ms_thirds", {thirds[0], thirds[1], thirds[2]}},
         {"full_median_ms", pipeline::Quantile(g.full_ms, 0.5)},
-        {"full_vs_update_median", pipeline::Quantile(ratio, 0.5)},
-        {"full_vs_update_steady_median", pipeline::Quantile(steady, 0.5)},
-        {"full_vs_update_total", total_ratio},
-        {"full_vs_update_steady_total", steady_total_ratio},
+        {"full_vs_update_median", pipeline::Quantile(timed.ratio, 0.5)},
+        {"full_vs_update_steady_median", pipeline::Quantile(timed.steady, 0.5)},
+        {"full_vs_update_total", timed.total},
+        {"full_vs_update_steady_total", timed.steady_total},
         {"update_multiply_adds_mean", Mean(products)},
         {"full_multiply_adds_mean", Mean(g.full_products)},
-        {"full_vs_update_products_median", pipeline::Quantile(product_ratio, 0.5)},
-        {"full_vs_update_products_steady_median", pipeline::Quantile(product_steady, 0.5)},
+        {"full_vs_update_products_median", pipeline::Quantile(products_saved.ratio, 0.5)},
+        {"full_vs_update_products_steady_median", pipeline::Quantile(products_saved.steady, 0.5)},
         {"per_update", table},
         {"fed_unchanged_mean", Mean(unchanged)},
         {"thread",
@@ -202,10 +206,11 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         "per update", "computed", "ms (mean)", rows, Mean(unchanged),
         pipeline::Quantile(total, 0.5), pipeline::Quantile(total, 0.95), thirds[0], thirds[1],
         thirds[2], pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(),
-        pipeline::Quantile(ratio, 0.5), pipeline::Quantile(steady, 0.5), total_ratio,
-        steady_total_ratio, 1e-6 * Mean(products), 1e-6 * Mean(g.full_products),
-        pipeline::Quantile(product_ratio, 0.5), pipeline::Quantile(product_steady, 0.5), thread_fps,
-        g.thread_frames, g.thread_wall_s, g.thread_updates);
+        pipeline::Quantile(timed.ratio, 0.5), pipeline::Quantile(timed.steady, 0.5), timed.total,
+        timed.steady_total, 1e-6 * Mean(products), 1e-6 * Mean(g.full_products),
+        pipeline::Quantile(products_saved.ratio, 0.5),
+        pipeline::Quantile(products_saved.steady, 0.5), thread_fps, g.thread_frames,
+        g.thread_wall_s, g.thread_updates);
 }
 
 /// Prediction time over the sequence (the paper's runtime figure).
