@@ -3,8 +3,6 @@
 // around their segments, edges labelled with predicate and probability.
 #include <imgui.h>
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -119,10 +117,7 @@ void DrawGraphPanel(ViewerState& state, const pipeline::SceneSnapshot& snap,
             ImVec2(tip.x - dx / len * 7 + dy / len * 3, tip.y - dy / len * 7 - dx / len * 3),
             color);
         if (k >= 0 && (touches || shown <= 40)) {
-            labels.push_back(
-                {fmt::format("{} {:.2f}", io::kPredicateNames[static_cast<std::size_t>(k)],
-                             e.probs[static_cast<std::size_t>(k)]),
-                 ImVec2(a.x + dx / 3, a.y + dy / 3), touches});
+            labels.push_back({PredicateLabel(e, k), ImVec2(a.x + dx / 3, a.y + dy / 3), touches});
         }
     }
     // Labels over the lines: the selection's first, each inside the canvas and none over another.

@@ -1,8 +1,6 @@
 // Timeline, stats and export panels, and the predicate labels over the 3D view.
 #include <imgui.h>
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -183,9 +181,7 @@ void DrawEdgeLabels(const ViewerState& state, const pipeline::SceneSnapshot& sna
         if (!px || px->x() < 0 || px->y() < 0 || px->x() >= hi.x - lo.x || px->y() >= hi.y - lo.y) {
             continue;
         }
-        const std::string text =
-            fmt::format("{} {:.2f}", io::kPredicateNames[static_cast<std::size_t>(k)],
-                        e.probs[static_cast<std::size_t>(k)]);
+        const std::string text = PredicateLabel(e, k);
         const ImVec2 size = ImGui::CalcTextSize(text.c_str());
         boxes.push_back({lo.x + px->x() - 2, lo.y + px->y() - 1, size.x + 4, size.y + 2});
         texts.push_back(text);

@@ -1,5 +1,7 @@
 #include "ui/scene_view.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -121,6 +123,11 @@ int LabelPredicate(const pipeline::SnapshotEdge& edge, float threshold) {
         if (best < 0 || p > edge.probs[static_cast<std::size_t>(best)]) best = k;
     }
     return best;
+}
+
+std::string PredicateLabel(const pipeline::SnapshotEdge& edge, int k) {
+    const auto i = static_cast<std::size_t>(k);
+    return fmt::format("{} {:.2f}", io::kPredicateNames[i], edge.probs[i]);
 }
 
 bool EdgeShown(const pipeline::SnapshotEdge& edge, float threshold, bool same_part_and_none) {

@@ -65,6 +65,8 @@ Rgb8 NodeColor(const pipeline::SnapshotSegment& segment);
 /// The predicate an edge is labelled with: the most probable one other than `same part` that
 /// reaches `threshold`, -1 when none does (a `same part` or `none` edge).
 int LabelPredicate(const pipeline::SnapshotEdge& edge, float threshold);
+/// The text an edge's label shows for predicate `k`: its name and probability ("standing on 0.93").
+std::string PredicateLabel(const pipeline::SnapshotEdge& edge, int k);
 /// The predicted edges drawn in the graph views: those with a label predicate, and with
 /// `same_part_and_none` also the others.
 bool EdgeShown(const pipeline::SnapshotEdge& edge, float threshold, bool same_part_and_none);
