@@ -13,7 +13,10 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <string>
+#include <unordered_map>
 #include <utility>
+#include <vector>
 
 #include "engine/core/error.h"
 #include "engine/export/graph_layout.h"
@@ -64,11 +67,60 @@ std::string TextColor(Rgb8 c) {
     return y > 140.0 ? "#000000" : "#ffffff";
 }
 
+// Object IDs in the order the objects are made. Graphviz's default discipline gives a named
+// object the address of its interned name as ID, and agwrite and the dot layout visit
+// subgraphs in ID order, so the instance clusters of graph.dot / .svg / .png came out in a
+// different order from run to run of the same input. Named objects get even IDs (2, 4, ...),
+// unnamed ones (edges) odd IDs, as in the default.
+struct NameIds {
+    Agraph_t* root = nullptr;
+    /// ID 2(k+1) belongs to names[k], interned in the root graph's string dictionary (agwrite
+    /// reads Graphviz's own header in front of a name, so it must be one of its strings).
+    std::vector<char*> names;
+    std::unordered_map<std::string, IDTYPE> ids;
+    IDTYPE anonymous = 1;
+};
+
+void* IdOpen(Agraph_t* root, Agdisc_t*) { return new NameIds{root, {}, {}, 1}; }
+
+long IdMap(void* state, int, char* name, IDTYPE* id, int create) {
+    auto* s = static_cast<NameIds*>(state);
+    if (name == nullptr) {
+        *id = s->anonymous;
+        s->anonymous += 2;
+        return 1;
+    }
+    if (const auto it = s->ids.find(name); it != s->ids.end()) {
+        *id = it->second;
+        return 1;
+    }
+    if (create == 0) return 0;
+    s->names.push_back(agstrdup(s->root, name));
+    *id = 2 * static_cast<IDTYPE>(s->names.size());
+    s->ids.emplace(name, *id);
+    return 1;
+}
+
+long IdAlloc(void*, int, IDTYPE) { return 0; }  // no IDs chosen by the caller, as the default
+void IdFree(void*, int, IDTYPE) {}  // the names go with the root graph's string dictionary
+
+char* IdPrint(void* state, int, IDTYPE id) {
+    auto* s = static_cast<NameIds*>(state);
+    if (id == 0 || id % 2 != 0 || id / 2 > s->names.size()) return nullptr;
+    return s->names[static_cast<std::size_t>(id / 2 - 1)];
+}
+
+void IdClose(void* state) { delete static_cast<NameIds*>(state); }
+void IdRegister(void*, int, void*) {}
+
+Agiddisc_t g_creation_order_ids = {IdOpen, IdMap, IdAlloc, IdFree, IdPrint, IdClose, IdRegister};
+Agdisc_t g_discipline = {&AgMemDisc, &g_creation_order_ids, &AgIoDisc};
+
 /// Owns a cgraph graph and its layout.
 class Graph {
 public:
     Graph(GVC_t* gvc, const std::string& name)
-        : gvc_(gvc), g_(agopen(C(name), Agdirected, nullptr)) {}
+        : gvc_(gvc), g_(agopen(C(name), Agdirected, &g_discipline)) {}
     ~Graph() {
         if (laid_out_) gvFreeLayout(gvc_, g_);
         agclose(g_);

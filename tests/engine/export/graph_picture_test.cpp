@@ -1,8 +1,10 @@
 // graph.dot / .svg / .png through Graphviz: instance boxes, predicate labels, colours.
 #include "engine/export/graph_picture.h"
 
+#include <algorithm>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -84,16 +86,16 @@ TEST(GraphPictureTest, WithoutPredictionsNeighbourEdgesAtCentroids) {
     EXPECT_NE(g.svg.find("</svg>"), std::string::npos);
 }
 
-// Labelled edges across many instance boxes: Graphviz 2.43's default ranking crashes (double free
-// in gvFreeLayout) on graphs like this one; the layout must not.
-TEST(GraphPictureTest, DenseGraphOfManyInstancesLaysOut) {
+constexpr int kDenseSegments = 48;
+
+// 16 instance boxes of three segments and 140 labelled edges between random segments.
+ResultScene DenseScene() {
     ResultScene scene;
     scene.scan_id = "dense";
     scene.model = "test";
     for (std::string_view n : io::kClassNames) scene.class_names.emplace_back(n);
     for (std::string_view n : io::kPredicateNames) scene.predicate_names.emplace_back(n);
-    constexpr int kSegments = 48;
-    for (int id = 1; id <= kSegments; ++id) {
+    for (int id = 1; id <= kDenseSegments; ++id) {
         SegmentRecord s;
         s.id = id;
         s.surfels = 100;
@@ -104,7 +106,7 @@ TEST(GraphPictureTest, DenseGraphOfManyInstancesLaysOut) {
         s.instance = (id - 1) / 3 * 3 + 1;  // boxes of three
         scene.segments.push_back(s);
     }
-    for (int first = 1; first <= kSegments; first += 3) {
+    for (int first = 1; first <= kDenseSegments; first += 3) {
         InstanceRecord inst;
         inst.id = first;
         inst.class_id = scene.segments[first - 1].class_id;
@@ -119,8 +121,8 @@ TEST(GraphPictureTest, DenseGraphOfManyInstancesLaysOut) {
     };
     for (int k = 0; k < 140; ++k) {
         EdgeRecord e;
-        e.from = 1 + next(kSegments);
-        e.to = 1 + next(kSegments);
+        e.from = 1 + next(kDenseSegments);
+        e.to = 1 + next(kDenseSegments);
         if (e.from == e.to) continue;
         e.predicate_probs.assign(io::kNumPredicates, 0.05f);
         const int p = next(io::kNumPredicates - 1);
@@ -128,6 +130,14 @@ TEST(GraphPictureTest, DenseGraphOfManyInstancesLaysOut) {
         e.predicates = {p};
         scene.edges.push_back(e);
     }
+    return scene;
+}
+
+// Labelled edges across many instance boxes: Graphviz 2.43's default ranking crashes (double free
+// in gvFreeLayout) on graphs like this one; the layout must not.
+TEST(GraphPictureTest, DenseGraphOfManyInstancesLaysOut) {
+    ResultScene scene = DenseScene();
+    constexpr int kSegments = kDenseSegments;
     const GraphPictures g = DrawGraph(scene);
     EXPECT_EQ(Count(g.dot, "subgraph cluster_instance_"), kSegments / 3);
     EXPECT_EQ(Count(g.dot, " -> "), static_cast<int>(scene.edges.size()));
@@ -151,6 +161,32 @@ TEST(GraphPictureTest, DenseGraphOfManyInstancesLaysOut) {
     EXPECT_NE(capped.dot.find("the 2 most probable of " + std::to_string(scene.edges.size()) +
                               " edges with predicates drawn"),
               std::string::npos);
+}
+
+// Graphviz's default IDs are the addresses of the names, and the DOT writer and the layout visit
+// instance boxes in ID order: the same scene gave different graph.dot / .svg / .png from run to
+// run. The boxes come in the scene's instance order, so the files depend only on the scene.
+TEST(GraphPictureTest, InstanceBoxesComeInTheOrderOfTheScene) {
+    ResultScene scene = DenseScene();
+    // Instances in an order that is neither ascending nor the order of their names' lengths.
+    std::reverse(scene.instances.begin(), scene.instances.begin() + 8);
+    std::rotate(scene.instances.begin(), scene.instances.begin() + 5, scene.instances.end());
+    const GraphPictures g = DrawGraph(scene);
+    std::vector<int> drawn;
+    const std::regex box("subgraph cluster_instance_([0-9]+) \\{");
+    for (auto it = std::sregex_iterator(g.dot.begin(), g.dot.end(), box);
+         it != std::sregex_iterator(); ++it) {
+        drawn.push_back(std::stoi((*it)[1]));
+    }
+    std::vector<int> expected;
+    for (const InstanceRecord& inst : scene.instances) expected.push_back(inst.id);
+    EXPECT_EQ(drawn, expected);
+    // Drawing it again, after other graphs came and went, gives the same bytes.
+    (void)DrawGraph(Fixture(true));
+    const GraphPictures again = DrawGraph(scene);
+    EXPECT_TRUE(again.dot == g.dot) << "graph.dot differs";
+    EXPECT_TRUE(again.svg == g.svg) << "graph.svg differs";
+    EXPECT_TRUE(again.png == g.png) << "graph.png differs";
 }
 
 }  // namespace
