@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
-#include <set>
+#include <limits>
 
 #include "engine/core/error.h"
 #include "engine/io/label_set.h"
@@ -17,26 +17,54 @@ double MsSince(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-template <typename T>
-std::vector<T> Sorted(const std::set<T>& s) {
-    return {s.begin(), s.end()};
+/// Sorts `v` by `less` and drops repeats.
+template <typename T, typename Less>
+void SortUnique(std::vector<T>* v, Less less) {
+    std::sort(v->begin(), v->end(), less);
+    v->erase(std::unique(v->begin(), v->end(),
+                         [&](const T& a, const T& b) { return !less(a, b) && !less(b, a); }),
+             v->end());
+}
+
+/// Sorts (key, row) pairs by key and keeps, of each key, the pair that came last.
+template <typename K, typename R>
+void SortUniqueLast(std::vector<std::pair<K, R>>* v) {
+    std::stable_sort(v->begin(), v->end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<std::pair<K, R>> out;
+    out.reserve(v->size());
+    for (std::size_t i = 0; i < v->size(); ++i) {
+        if (i + 1 < v->size() && (*v)[i + 1].first == (*v)[i].first) continue;
+        out.push_back((*v)[i]);
+    }
+    *v = std::move(out);
 }
 
 }  // namespace
 
 IncrementalPredictor::IncrementalPredictor(const Model& model) : model_(&model) {}
 
+IncrementalPredictor::IncrementalPredictor(const IncrementalPredictor& other)
+    : model_(other.model_),
+      points_per_node_(other.points_per_node_),
+      stamp_(other.stamp_),
+      nodes_(other.nodes_),
+      edges_(other.edges_) {
+    RebuildAdjacency();
+}
+
+IncrementalPredictor& IncrementalPredictor::operator=(const IncrementalPredictor& other) {
+    if (this != &other) *this = IncrementalPredictor(other);
+    return *this;
+}
+
 void IncrementalPredictor::Clear() {
     nodes_.clear();
     edges_.clear();
-    incoming_.clear();
 }
 
-bool IncrementalPredictor::SameAsCached(SegmentId id, const graph::GraphSample& fed,
-                                        std::size_t row, std::size_t pn) const {
-    const auto it = nodes_.find(id);
-    if (it == nodes_.end()) return false;
-    const NodeState& s = it->second;
+bool IncrementalPredictor::SameAsCached(const NodeState& s, const graph::GraphSample& fed,
+                                        std::size_t row, std::size_t pn) {
     const auto points = fed.points.begin() + static_cast<std::ptrdiff_t>(row * pn);
     const auto geometry =
         fed.node_geometry.begin() + static_cast<std::ptrdiff_t>(row * graph::kNodeGeometrySize);
@@ -46,22 +74,46 @@ bool IncrementalPredictor::SameAsCached(SegmentId id, const graph::GraphSample& 
            std::equal(s.geometry.begin(), s.geometry.end(), geometry);
 }
 
-void IncrementalPredictor::AppendCached(const std::set<SegmentId>& node_ids,
-                                        const std::set<SegmentPair>& edge_keys,
-                                        UpdateOutput* out) const {
-    const std::set<SegmentId> done_nodes(out->nodes.begin(), out->nodes.end());
-    for (SegmentId id : node_ids) {
-        if (done_nodes.count(id) > 0) continue;
-        const auto& p = nodes_.at(id).class_probs;
-        out->nodes.push_back(id);
-        out->class_probs.insert(out->class_probs.end(), p.begin(), p.end());
+void IncrementalPredictor::RebuildAdjacency() {
+    for (auto& [id, n] : nodes_) {
+        n.in.clear();
+        n.out.clear();
     }
-    const std::set<SegmentPair> done_edges(out->edges.begin(), out->edges.end());
-    for (const auto& key : edge_keys) {
-        if (done_edges.count(key) > 0) continue;
-        const auto& p = edges_.at(key).predicate_probs;
-        out->edges.push_back(key);
-        out->predicate_probs.insert(out->predicate_probs.end(), p.begin(), p.end());
+    // Edges in key order: each node's `out` ascends by target and its `in` by source.
+    auto from = nodes_.begin();
+    for (auto& [key, e] : edges_) {
+        if (from->first != key.first) from = nodes_.find(key.first);
+        SGF_ASSERT(from != nodes_.end());
+        e.from = &from->second;
+        e.to = &nodes_.at(key.second);
+        e.from->out.push_back(&e);
+        e.to->in.push_back(&e);
+    }
+}
+
+void IncrementalPredictor::Widen(NodeSet* nodes, EdgeSet* edges) {
+    for (const NodeState* n : *nodes) {
+        edges->insert(edges->end(), n->in.begin(), n->in.end());
+        edges->insert(edges->end(), n->out.begin(), n->out.end());
+    }
+    SortUnique(edges, [](const EdgeState* a, const EdgeState* b) { return a->key < b->key; });
+    for (const EdgeState* e : *edges) nodes->push_back(e->to);
+    SortUnique(nodes, [](const NodeState* a, const NodeState* b) { return a->id < b->id; });
+}
+
+void IncrementalPredictor::AppendCached(const NodeSet& nodes, const EdgeSet& edges,
+                                        std::uint64_t done, UpdateOutput* out) {
+    for (const NodeState* n : nodes) {
+        if (n->mark == done) continue;
+        out->nodes.push_back(n->id);
+        out->class_probs.insert(out->class_probs.end(), n->class_probs.begin(),
+                                n->class_probs.end());
+    }
+    for (const EdgeState* e : edges) {
+        if (e->in_set == done) continue;
+        out->edges.push_back(e->key);
+        out->predicate_probs.insert(out->predicate_probs.end(), e->predicate_probs.begin(),
+                                    e->predicate_probs.end());
     }
 }
 
@@ -83,58 +135,77 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
     }
 
     // Which nodes exist after this update: those of the input with features (cached or fed).
-    std::map<SegmentId, int> fed_row;
+    // Fed rows by id (a repeated id keeps its last row).
+    std::vector<std::pair<SegmentId, int>> fed_rows;
     for (std::size_t i = 0; i < in.fed.nodes(); ++i) {
-        fed_row[in.fed.node_ids[i]] = static_cast<int>(i);
+        fed_rows.emplace_back(in.fed.node_ids[i], static_cast<int>(i));
     }
-    std::set<SegmentId> present;
+    SortUniqueLast(&fed_rows);
+    const auto is_fed = [&](SegmentId id) {
+        const auto it = std::lower_bound(fed_rows.begin(), fed_rows.end(),
+                                         std::make_pair(id, std::numeric_limits<int>::min()));
+        return it != fed_rows.end() && it->first == id;
+    };
+    std::vector<SegmentId> present;
     for (SegmentId id : in.nodes) {
-        if (fed_row.count(id) > 0 || nodes_.count(id) > 0) present.insert(id);
+        if (is_fed(id) || nodes_.count(id) > 0) present.push_back(id);
     }
-    std::set<SegmentPair> edge_set;
-    std::vector<std::size_t> edge_row;  // index into in.edges of each kept edge, in key order
-    {
-        std::map<SegmentPair, std::size_t> rows;
-        for (std::size_t k = 0; k < in.edges.size(); ++k) {
-            const auto& [a, b] = in.edges[k];
-            if (a != b && present.count(a) > 0 && present.count(b) > 0) rows[in.edges[k]] = k;
-        }
-        for (const auto& [key, k] : rows) {
-            edge_set.insert(key);
-            edge_row.push_back(k);
-        }
+    std::sort(present.begin(), present.end());
+    present.erase(std::unique(present.begin(), present.end()), present.end());
+    const auto is_present = [&](SegmentId id) {
+        return std::binary_search(present.begin(), present.end(), id);
+    };
+    // The kept edges in key order, each with its row of in.edges (a repeated key keeps its last).
+    std::vector<std::pair<SegmentPair, std::size_t>> kept;
+    for (std::size_t k = 0; k < in.edges.size(); ++k) {
+        const auto& [a, b] = in.edges[k];
+        if (a != b && is_present(a) && is_present(b)) kept.emplace_back(in.edges[k], k);
     }
+    SortUniqueLast(&kept);
 
     // Removals: gone nodes and edges leave the cache; a node that lost an incoming edge must
     // aggregate again from the first GNN layer on.
-    std::set<SegmentId> regather;
+    bool topology_changed = false;
+    std::vector<SegmentId> regather;
     for (auto it = nodes_.begin(); it != nodes_.end();) {
-        it = present.count(it->first) > 0 ? std::next(it) : nodes_.erase(it);
-    }
-    for (auto it = edges_.begin(); it != edges_.end();) {
-        if (edge_set.count(it->first) > 0) {
+        if (is_present(it->first)) {
             ++it;
-            continue;
+        } else {
+            it = nodes_.erase(it);
+            topology_changed = true;
         }
-        if (present.count(it->first.second) > 0) regather.insert(it->first.second);
-        it = edges_.erase(it);
+    }
+    {
+        auto k = kept.begin();
+        for (auto it = edges_.begin(); it != edges_.end();) {
+            while (k != kept.end() && k->first < it->first) ++k;
+            if (k != kept.end() && k->first == it->first) {
+                ++it;
+                continue;
+            }
+            if (is_present(it->first.second)) regather.push_back(it->first.second);
+            it = edges_.erase(it);
+            topology_changed = true;
+        }
     }
 
     // Level 0, nodes: the fed ones. A fed node whose inputs equal the cached ones is not
     // encoded again; it goes to repeat_nodes, and what its feed would have recomputed is output
     // again from the cache below, so fusion counts the observation as before.
-    std::set<SegmentId> changed_nodes;
-    std::set<SegmentId> repeat_nodes;
+    NodeSet changed_nodes;
+    NodeSet repeat_nodes;
     {
         const auto t = Clock::now();
         std::vector<int> rows;
         std::vector<SegmentId> ids;
         const std::size_t pn =
             static_cast<std::size_t>(in.fed.points_per_node) * graph::kPointChannels;
-        for (const auto& [id, row] : fed_row) {
-            if (present.count(id) == 0) continue;
-            if (SameAsCached(id, in.fed, static_cast<std::size_t>(row), pn)) {
-                repeat_nodes.insert(id);
+        for (const auto& [id, row] : fed_rows) {
+            if (!is_present(id)) continue;
+            const auto cached = nodes_.find(id);
+            if (cached != nodes_.end() &&
+                SameAsCached(cached->second, in.fed, static_cast<std::size_t>(row), pn)) {
+                repeat_nodes.push_back(&cached->second);
                 continue;
             }
             rows.push_back(row);
@@ -143,7 +214,10 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
         if (!rows.empty()) {
             const FeatureRows f = model_->EncodeNodes(in.fed, rows);
             for (std::size_t i = 0; i < ids.size(); ++i) {
-                NodeState& s = nodes_[ids[i]];
+                const auto [it, added] = nodes_.try_emplace(ids[i]);
+                topology_changed |= added;
+                NodeState& s = it->second;
+                s.id = ids[i];
                 const auto r = static_cast<std::size_t>(rows[i]);
                 s.surfels = in.fed.node_surfels[r];
                 s.points.assign(in.fed.points.begin() + static_cast<std::ptrdiff_t>(r * pn),
@@ -153,48 +227,63 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
                 s.geometry.assign(g, g + graph::kNodeGeometrySize);
                 s.level.resize(static_cast<std::size_t>(layers) + 1);
                 s.level[0].assign(f.Row(i), f.Row(i) + f.dim);
-                changed_nodes.insert(ids[i]);
+                changed_nodes.push_back(&s);
             }
         }
         out.stats.node_features = static_cast<int>(ids.size());
         out.stats.unchanged_fed = static_cast<int>(repeat_nodes.size());
         out.stats.node_ms = MsSince(t);
     }
+    // The fed nodes by id, for the edge loop below (a few ids: no map lookups per edge).
+    std::vector<SegmentId> changed_ids, repeat_ids;
+    for (const NodeState* n : changed_nodes) changed_ids.push_back(n->id);
+    for (const NodeState* n : repeat_nodes) repeat_ids.push_back(n->id);
+    std::sort(changed_ids.begin(), changed_ids.end());
+    std::sort(repeat_ids.begin(), repeat_ids.end());
+    const auto changed = [&](SegmentId id) {
+        return std::binary_search(changed_ids.begin(), changed_ids.end(), id);
+    };
+    const auto repeated = [&](SegmentId id) {
+        return std::binary_search(repeat_ids.begin(), repeat_ids.end(), id);
+    };
 
     // Level 0, edges: new ones and those touching a fed node. An edge of an unchanged fed node
     // is encoded again only when its descriptor changed (its other end grew or moved).
-    std::set<SegmentPair> changed_edges;
-    std::set<SegmentPair> repeat_edges;
+    EdgeSet changed_edges;
+    EdgeSet repeat_edges;
     {
         const auto t = Clock::now();
         std::vector<SegmentPair> keys;
         std::vector<float> descriptors;
-        for (std::size_t k : edge_row) {
-            const SegmentPair& key = in.edges[k];
-            const auto edge = edges_.find(key);
-            const bool fresh = edge == edges_.end();
+        auto edge = edges_.begin();
+        for (const auto& [key, k] : kept) {
+            while (edge != edges_.end() && edge->first < key) ++edge;
+            const bool fresh = edge == edges_.end() || edge->first != key;
             const auto d = in.descriptors.begin() +
                            static_cast<std::ptrdiff_t>(k * graph::kEdgeDescriptorSize);
-            if (!fresh && changed_nodes.count(key.first) == 0 &&
-                changed_nodes.count(key.second) == 0) {
-                if (repeat_nodes.count(key.first) == 0 && repeat_nodes.count(key.second) == 0) {
-                    continue;
-                }
+            if (!fresh && !changed(key.first) && !changed(key.second)) {
+                if (!repeated(key.first) && !repeated(key.second)) continue;
                 const std::vector<float>& cached = edge->second.descriptor;
                 if (cached.size() == static_cast<std::size_t>(graph::kEdgeDescriptorSize) &&
                     std::equal(cached.begin(), cached.end(), d)) {
-                    repeat_edges.insert(key);
+                    repeat_edges.push_back(&edge->second);
                     continue;
                 }
             }
-            if (fresh) regather.insert(key.second);
+            if (fresh) regather.push_back(key.second);
             keys.push_back(key);
             descriptors.insert(descriptors.end(), d, d + graph::kEdgeDescriptorSize);
         }
         if (!keys.empty()) {
             const FeatureRows f = model_->EncodeEdges(descriptors);
             for (std::size_t i = 0; i < keys.size(); ++i) {
-                EdgeState& s = edges_[keys[i]];
+                auto hint = edges_.lower_bound(keys[i]);
+                if (hint == edges_.end() || hint->first != keys[i]) {
+                    hint = edges_.emplace_hint(hint, keys[i], EdgeState{});
+                    topology_changed = true;
+                }
+                EdgeState& s = hint->second;
+                s.key = keys[i];
                 const auto d = descriptors.begin() +
                                static_cast<std::ptrdiff_t>(i * graph::kEdgeDescriptorSize);
                 s.descriptor.assign(d, d + graph::kEdgeDescriptorSize);
@@ -202,79 +291,71 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
                 s.term.resize(static_cast<std::size_t>(layers));
                 s.message.resize(static_cast<std::size_t>(layers));
                 s.level[0].assign(f.Row(i), f.Row(i) + f.dim);
-                changed_edges.insert(keys[i]);
+                changed_edges.push_back(&s);
             }
         }
         out.stats.edge_features = static_cast<int>(keys.size());
         out.stats.edge_ms = MsSince(t);
     }
-
-    incoming_.clear();
-    std::map<SegmentId, std::vector<SegmentId>> outgoing;
-    for (const auto& [key, s] : edges_) {
-        incoming_[key.second].push_back(key.first);
-        outgoing[key.first].push_back(key.second);
-    }
-
-    // One hop: `edges` gains every edge at a node of `nodes`, then `nodes` their targets.
-    const auto widen = [&](std::set<SegmentId>* nodes, std::set<SegmentPair>* edges) {
-        for (SegmentId id : *nodes) {
-            for (SegmentId from : incoming_[id]) edges->insert({from, id});
-            for (SegmentId to : outgoing[id]) edges->insert({id, to});
-        }
-        for (const auto& key : *edges) nodes->insert(key.second);
-    };
+    if (topology_changed) RebuildAdjacency();
 
     // GNN layers: an edge is recomputed when its own features or an end's changed; a node when
     // its features, an incoming edge's or (first layer) its set of incoming edges changed.
     for (int l = 0; l < layers; ++l) {
         const auto t = Clock::now();
-        std::set<SegmentPair> layer_edges = changed_edges;
-        std::set<SegmentId> layer_nodes = changed_nodes;
-        widen(&layer_nodes, &layer_edges);
-        if (l == 0) layer_nodes.insert(regather.begin(), regather.end());
-        RunLayer(l, Sorted(layer_nodes), Sorted(layer_edges), changed_edges, &out.stats);
+        const std::uint64_t fresh_mark = NextStamp();
+        for (EdgeState* e : changed_edges) e->fresh = fresh_mark;
+        EdgeSet layer_edges = changed_edges;
+        NodeSet layer_nodes = changed_nodes;
+        Widen(&layer_nodes, &layer_edges);
+        if (l == 0 && !regather.empty()) {
+            for (SegmentId id : regather) layer_nodes.push_back(&nodes_.at(id));
+            SortUnique(&layer_nodes,
+                       [](const NodeState* a, const NodeState* b) { return a->id < b->id; });
+        }
+        RunLayer(l, layer_nodes, layer_edges, fresh_mark, &out.stats);
         out.stats.layer_nodes[static_cast<std::size_t>(l)] = static_cast<int>(layer_nodes.size());
         out.stats.layer_edges[static_cast<std::size_t>(l)] = static_cast<int>(layer_edges.size());
         out.stats.layer_ms[static_cast<std::size_t>(l)] = MsSince(t);
         changed_nodes = std::move(layer_nodes);
         changed_edges = std::move(layer_edges);
-        widen(&repeat_nodes, &repeat_edges);  // the unchanged feeds' reach, computing nothing
+        Widen(&repeat_nodes, &repeat_edges);  // the unchanged feeds' reach, computing nothing
     }
 
     // Heads for what changed at the last layer.
+    const std::uint64_t done = NextStamp();
     {
         const auto t = Clock::now();
         FeatureRows nf{model_->config().node_dim, {}};
-        for (SegmentId id : changed_nodes) {
-            const auto& v = nodes_.at(id).level.back();
-            nf.data.insert(nf.data.end(), v.begin(), v.end());
+        for (const NodeState* n : changed_nodes) {
+            nf.data.insert(nf.data.end(), n->level.back().begin(), n->level.back().end());
         }
         FeatureRows ef{model_->config().edge_dim, {}};
-        for (const auto& key : changed_edges) {
-            const auto& v = edges_.at(key).level.back();
-            ef.data.insert(ef.data.end(), v.begin(), v.end());
+        for (const EdgeState* e : changed_edges) {
+            ef.data.insert(ef.data.end(), e->level.back().begin(), e->level.back().end());
         }
         out.class_probs = model_->ClassProbs(nf);
         out.predicate_probs = model_->PredicateProbs(ef);
         std::size_t i = 0;
-        for (SegmentId id : changed_nodes) {
+        for (NodeState* n : changed_nodes) {
             const float* row = out.class_probs.data() + i++ * io::kNumClasses;
-            nodes_.at(id).class_probs.assign(row, row + io::kNumClasses);
-            out.nodes.push_back(id);
+            n->class_probs.assign(row, row + io::kNumClasses);
+            n->mark = done;
+            out.nodes.push_back(n->id);
         }
         i = 0;
-        for (const auto& key : changed_edges) {
+        for (EdgeState* e : changed_edges) {
             const float* row = out.predicate_probs.data() + i++ * io::kNumPredicates;
-            edges_.at(key).predicate_probs.assign(row, row + io::kNumPredicates);
-            out.edges.push_back(key);
+            e->predicate_probs.assign(row, row + io::kNumPredicates);
+            e->in_set = done;
+            out.edges.push_back(e->key);
         }
         out.stats.class_predictions = static_cast<int>(out.nodes.size());
         out.stats.predicate_predictions = static_cast<int>(out.edges.size());
         out.stats.heads_ms = MsSince(t);
     }
     // What the unchanged feeds reach, from the cache (it equals a recompute).
-    AppendCached(repeat_nodes, repeat_edges, &out);
+    AppendCached(repeat_nodes, repeat_edges, done, &out);
     out.stats.nodes = static_cast<int>(nodes_.size());
     out.stats.edges = static_cast<int>(edges_.size());
     out.stats.multiply_adds = Model::ThreadMultiplyAdds() - products_before;
@@ -282,40 +363,41 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
     return out;
 }
 
-void IncrementalPredictor::RunLayer(int l, const std::vector<SegmentId>& node_set,
-                                    const std::vector<SegmentPair>& edge_set,
-                                    const std::set<SegmentPair>& fresh, UpdateStats* stats) {
+void IncrementalPredictor::RunLayer(int l, const NodeSet& node_set, const EdgeSet& edge_set,
+                                    std::uint64_t fresh_stamp, UpdateStats* stats) {
     const auto level = static_cast<std::size_t>(l);
     const bool per_edge = model_->PerEdgeMessages();
-    const auto gather = [&](const std::map<SegmentId, int>& rows) {
+    // Numbers `rows` (ascending id, unique) and stacks their level-l features.
+    const auto gather = [&](NodeSet* rows) {
+        SortUnique(rows, [](const NodeState* a, const NodeState* b) { return a->id < b->id; });
         FeatureRows f{model_->config().node_dim, {}};
-        for (const auto& [id, row] : rows) {
-            const auto& v = nodes_.at(id).level[level];
-            f.data.insert(f.data.end(), v.begin(), v.end());
+        f.data.reserve(rows->size() * static_cast<std::size_t>(f.dim));
+        int row = 0;
+        for (NodeState* n : *rows) {
+            n->row = row++;
+            f.data.insert(f.data.end(), n->level[level].begin(), n->level[level].end());
         }
         return f;
     };
-    const auto number = [](std::map<SegmentId, int>* rows) {
-        int row = 0;
-        for (auto& [id, index] : *rows) index = row++;
-    };
+    const std::uint64_t set_stamp = NextStamp();
+    for (EdgeState* e : edge_set) e->in_set = set_stamp;
     // Edge half for the edges whose inputs changed.
     if (!edge_set.empty()) {
-        std::map<SegmentId, int> rows;
-        for (const auto& [a, b] : edge_set) {
-            rows.emplace(a, 0);
-            rows.emplace(b, 0);
+        NodeSet ends;
+        ends.reserve(2 * edge_set.size());
+        for (const EdgeState* e : edge_set) {
+            ends.push_back(e->from);
+            ends.push_back(e->to);
         }
-        number(&rows);
+        const FeatureRows nodes = gather(&ends);
         // The edge-only term for edges whose own features changed (or that have none yet);
         // the others changed only at an end and keep theirs.
         FeatureRows edge{model_->config().edge_dim, {}};
         std::vector<EdgeState*> need;
-        for (const auto& key : edge_set) {
-            EdgeState& e = edges_.at(key);
-            if (fresh.count(key) == 0 && !e.term[level].empty()) continue;
-            edge.data.insert(edge.data.end(), e.level[level].begin(), e.level[level].end());
-            need.push_back(&e);
+        for (EdgeState* e : edge_set) {
+            if (e->fresh != fresh_stamp && !e->term[level].empty()) continue;
+            edge.data.insert(edge.data.end(), e->level[level].begin(), e->level[level].end());
+            need.push_back(e);
         }
         if (!need.empty()) {
             const FeatureRows term = model_->LayerEdgeTerm(l, edge);
@@ -325,18 +407,18 @@ void IncrementalPredictor::RunLayer(int l, const std::vector<SegmentId>& node_se
         }
         stats->layer_edge_terms[level] = static_cast<int>(need.size());
         FeatureRows terms{model_->config().hidden_dim, {}};
+        terms.data.reserve(edge_set.size() * static_cast<std::size_t>(terms.dim));
         std::vector<int> from, to;
-        for (const auto& key : edge_set) {
-            const auto& v = edges_.at(key).term[level];
-            terms.data.insert(terms.data.end(), v.begin(), v.end());
-            from.push_back(rows.at(key.first));
-            to.push_back(rows.at(key.second));
+        for (const EdgeState* e : edge_set) {
+            terms.data.insert(terms.data.end(), e->term[level].begin(), e->term[level].end());
+            from.push_back(e->from->row);
+            to.push_back(e->to->row);
         }
         FeatureRows messages;
-        const FeatureRows out = model_->LayerEdgesFromTerm(l, gather(rows), terms, from, to,
-                                                           per_edge ? &messages : nullptr);
+        const FeatureRows out =
+            model_->LayerEdgesFromTerm(l, nodes, terms, from, to, per_edge ? &messages : nullptr);
         for (std::size_t k = 0; k < edge_set.size(); ++k) {
-            EdgeState& e = edges_.at(edge_set[k]);
+            EdgeState& e = *edge_set[k];
             e.level[level + 1].assign(out.Row(k), out.Row(k) + out.dim);
             if (per_edge) e.message[level].assign(messages.Row(k), messages.Row(k) + messages.dim);
         }
@@ -346,58 +428,54 @@ void IncrementalPredictor::RunLayer(int l, const std::vector<SegmentId>& node_se
     if (per_edge && !node_set.empty()) {
         const auto dim = static_cast<std::size_t>(model_->config().node_dim);
         FeatureRows node{model_->config().node_dim, {}};
+        node.data.reserve(node_set.size() * dim);
         FeatureRows message{model_->config().node_dim, {}};
         message.data.assign(node_set.size() * dim, 0.0f);
         for (std::size_t i = 0; i < node_set.size(); ++i) {
-            const auto& v = nodes_.at(node_set[i]).level[level];
-            node.data.insert(node.data.end(), v.begin(), v.end());
-            const auto in = incoming_.find(node_set[i]);
-            if (in == incoming_.end()) continue;
+            const NodeState& n = *node_set[i];
+            node.data.insert(node.data.end(), n.level[level].begin(), n.level[level].end());
             float* m = message.data.data() + i * dim;
-            bool first = true;
-            for (SegmentId from : in->second) {
-                if (!std::binary_search(edge_set.begin(), edge_set.end(),
-                                        SegmentPair{from, node_set[i]})) {
-                    ++stats->layer_messages_reused[level];
+            for (std::size_t k = 0; k < n.in.size(); ++k) {
+                const EdgeState& e = *n.in[k];
+                if (e.in_set != set_stamp) ++stats->layer_messages_reused[level];
+                const float* v = e.message[level].data();
+                SGF_ASSERT(e.message[level].size() == dim);
+                if (k == 0) {
+                    std::copy(v, v + dim, m);
+                } else {
+                    for (std::size_t d = 0; d < dim; ++d) m[d] = std::max(m[d], v[d]);
                 }
-                const std::vector<float>& e = edges_.at({from, node_set[i]}).message[level];
-                SGF_ASSERT(e.size() == dim);
-                for (std::size_t d = 0; d < dim; ++d) m[d] = first ? e[d] : std::max(m[d], e[d]);
-                first = false;
             }
         }
         const FeatureRows out = model_->LayerNodesFromMessages(l, node, message);
         for (std::size_t i = 0; i < node_set.size(); ++i) {
-            nodes_.at(node_set[i]).level[level + 1].assign(out.Row(i), out.Row(i) + out.dim);
+            node_set[i]->level[level + 1].assign(out.Row(i), out.Row(i) + out.dim);
         }
         return;
     }
     // Node half: messages of all incoming edges (new features, now all current in the cache).
     if (!node_set.empty()) {
-        std::map<SegmentId, int> rows;
-        for (SegmentId id : node_set) rows.emplace(id, 0);
-        std::vector<SegmentPair> incoming;
-        for (SegmentId id : node_set) {
-            const auto in = incoming_.find(id);
-            if (in == incoming_.end()) continue;
-            for (SegmentId from : in->second) {
-                incoming.push_back({from, id});
-                rows.emplace(from, 0);
+        NodeSet rows = node_set;
+        std::vector<const EdgeState*> incoming;
+        for (const NodeState* n : node_set) {
+            for (const EdgeState* e : n->in) {
+                incoming.push_back(e);
+                rows.push_back(e->from);
             }
         }
-        number(&rows);
+        const FeatureRows nodes = gather(&rows);
         FeatureRows edge{model_->config().edge_dim, {}};
         std::vector<int> from, to;
-        for (const auto& key : incoming) {
-            const auto& v = edges_.at(key).level[level + 1];
-            edge.data.insert(edge.data.end(), v.begin(), v.end());
-            from.push_back(rows.at(key.first));
-            to.push_back(rows.at(key.second));
+        for (const EdgeState* e : incoming) {
+            edge.data.insert(edge.data.end(), e->level[level + 1].begin(),
+                             e->level[level + 1].end());
+            from.push_back(e->from->row);
+            to.push_back(e->to->row);
         }
-        const FeatureRows out = model_->LayerNodes(l, gather(rows), edge, from, to);
-        for (SegmentId id : node_set) {
-            const float* r = out.Row(static_cast<std::size_t>(rows.at(id)));
-            nodes_.at(id).level[level + 1].assign(r, r + out.dim);
+        const FeatureRows out = model_->LayerNodes(l, nodes, edge, from, to);
+        for (NodeState* n : node_set) {
+            const float* r = out.Row(static_cast<std::size_t>(n->row));
+            n->level[level + 1].assign(r, r + out.dim);
         }
     }
 }

@@ -4,12 +4,12 @@
 /// GNN layer recomputes the set of the level before widened by one hop, and everything else
 /// reuses cached features, down to each edge's message where the attention allows it
 /// (Model::PerEdgeMessages). Removed nodes and edges drop out of the cache; the nodes they
-/// touched are recomputed from the first GNN layer on. Free of LibTorch: it drives Model's
-/// pieces.
+/// touched are recomputed from the first GNN layer on. Besides the layers' own work an update
+/// costs one walk over the input's edges: cache entries link to their edges by pointer, and the
+/// sets of a layer are sorted vectors. Free of LibTorch: it drives Model's pieces.
 
 #include <cstdint>
 #include <map>
-#include <set>
 #include <vector>
 
 #include "engine/core/ids.h"
@@ -79,6 +79,12 @@ class IncrementalPredictor {
 public:
     /// `model` must outlive the predictor.
     explicit IncrementalPredictor(const Model& model);
+    // The cache links its entries by pointer: a copy links its own entries again (checkpoints
+    // copy the predictor), a move keeps the maps' nodes and so the links.
+    IncrementalPredictor(const IncrementalPredictor& other);
+    IncrementalPredictor& operator=(const IncrementalPredictor& other);
+    IncrementalPredictor(IncrementalPredictor&&) noexcept = default;
+    IncrementalPredictor& operator=(IncrementalPredictor&&) noexcept = default;
 
     /// Brings the cache to the graph of `in` and returns the distributions of the nodes and
     /// edges whose outputs were recomputed, and of those a fed node whose inputs had not changed
@@ -97,21 +103,23 @@ public:
     void Clear();
 
 private:
-    /// True when row `row` of `fed` (pn floats of points) is what node `id` was last encoded
-    /// from: same points, geometry and surfel count.
-    bool SameAsCached(SegmentId id, const graph::GraphSample& fed, std::size_t row,
-                      std::size_t pn) const;
-    /// Appends to `out` the cached distributions of `node_ids` and `edge_keys` not in it yet.
-    void AppendCached(const std::set<SegmentId>& node_ids,
-                      const std::set<graph::SegmentPair>& edge_keys, UpdateOutput* out) const;
+    struct EdgeState;
     struct NodeState {
+        SegmentId id;
         int surfels = 0;
         std::vector<float> points;              ///< points_per_node x kPointChannels, as fed
         std::vector<float> geometry;            ///< kNodeGeometrySize, as fed
         std::vector<std::vector<float>> level;  ///< layers + 1 feature vectors
         std::vector<float> class_probs;
+        /// The edges into and out of the node, in key order (rebuilt when the edges change).
+        std::vector<EdgeState*> in, out;
+        std::uint64_t mark = 0;  ///< scratch of one update: a stamp (see NextStamp)
+        int row = 0;             ///< scratch: the node's row in a gathered batch
     };
     struct EdgeState {
+        graph::SegmentPair key;
+        NodeState* from = nullptr;  ///< its ends (set with the adjacency)
+        NodeState* to = nullptr;
         std::vector<float> descriptor;          ///< as last encoded
         std::vector<std::vector<float>> level;  ///< layers + 1 feature vectors
         /// Per layer, Model::LayerEdgeTerm of level[l] (empty until computed): an edge whose
@@ -121,18 +129,37 @@ private:
         /// node whose incoming edges did not all change takes the maximum with the kept ones.
         std::vector<std::vector<float>> message;
         std::vector<float> predicate_probs;
+        std::uint64_t fresh = 0;   ///< scratch: stamp of the set whose features changed
+        std::uint64_t in_set = 0;  ///< scratch: stamp of the set a layer computes
     };
-    /// Runs GNN layer `l` for `node_set` / `edge_set` (keys into the cache), storing level l+1.
-    /// `fresh` holds the edges whose level-l features changed in this update.
-    void RunLayer(int l, const std::vector<SegmentId>& node_set,
-                  const std::vector<graph::SegmentPair>& edge_set,
-                  const std::set<graph::SegmentPair>& fresh, UpdateStats* stats);
+    /// Sets of cached nodes (ascending id) and edges (ascending key) within one update.
+    using NodeSet = std::vector<NodeState*>;
+    using EdgeSet = std::vector<EdgeState*>;
+
+    /// True when row `row` of `fed` (pn floats of points) is what node `s` was last encoded
+    /// from: same points, geometry and surfel count.
+    static bool SameAsCached(const NodeState& s, const graph::GraphSample& fed, std::size_t row,
+                             std::size_t pn);
+    /// A value no mark holds yet.
+    std::uint64_t NextStamp() { return ++stamp_; }
+    /// Every node's `in` and `out` and every edge's ends, from the edges of the cache.
+    void RebuildAdjacency();
+    /// One hop: `edges` gains every edge at a node of `nodes`, then `nodes` their targets.
+    static void Widen(NodeSet* nodes, EdgeSet* edges);
+    /// Appends to `out` the cached distributions of `nodes` and `edges`, but for those whose
+    /// mark / in_set is `done`.
+    static void AppendCached(const NodeSet& nodes, const EdgeSet& edges, std::uint64_t done,
+                             UpdateOutput* out);
+    /// Runs GNN layer `l` for `node_set` / `edge_set`, storing level l+1. The edges whose
+    /// level-l features changed in this update have `fresh` == `fresh_stamp`.
+    void RunLayer(int l, const NodeSet& node_set, const EdgeSet& edge_set,
+                  std::uint64_t fresh_stamp, UpdateStats* stats);
 
     const Model* model_;
     int points_per_node_ = 0;
+    std::uint64_t stamp_ = 0;
     std::map<SegmentId, NodeState> nodes_;
     std::map<graph::SegmentPair, EdgeState> edges_;
-    std::map<SegmentId, std::vector<SegmentId>> incoming_;  ///< to -> sources, ascending
 };
 
 }  // namespace sgf::gnn

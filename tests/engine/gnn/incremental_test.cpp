@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
+#include <numeric>
 
 #include <gtest/gtest.h>
 
@@ -172,6 +174,48 @@ TEST_P(IncrementalAttentionTest, UpdatesEqualAFullForwardPassOfTheSameGraph) {
     EXPECT_TRUE(std::find(now.nodes.begin(), now.nodes.end(), SegmentId(8)) == now.nodes.end());
     EXPECT_TRUE(std::find(now.edges.begin(), now.edges.end(),
                           SegmentPair{SegmentId(1), SegmentId(2)}) == now.edges.end());
+}
+
+// Checkpoints copy the predictor, whose entries link to each other by pointer: a copy must link
+// its own. After the original is gone, a copy (and an assigned one) update as it would have.
+TEST_P(IncrementalAttentionTest, ACopyUpdatesAsTheOriginalWould) {
+    const Model model = Model::Create(TinyConfig(GetParam()), 11);
+    const int n = 10;
+    const ChainGraph chain = MakeChain(n, 4);
+    const std::vector<SegmentId> ids = chain.nodes.node_ids;
+    std::vector<int> all(static_cast<std::size_t>(n));
+    std::iota(all.begin(), all.end(), 0);
+    const UpdateInput first = Input(ids, chain.edges, Rows(chain.nodes, all));
+    IncrementalPredictor reference(model);
+    (void)reference.Update(first);
+    auto original = std::make_unique<IncrementalPredictor>(model);
+    (void)original->Update(first);
+    IncrementalPredictor copy(*original);
+    IncrementalPredictor assigned(model);
+    assigned = *original;
+    original.reset();
+
+    // Node 5 changes (the layers walk the links), then node 9 leaves (the edges change).
+    std::vector<SegmentId> present;
+    for (SegmentId id : ids) {
+        if (id != SegmentId(9)) present.push_back(id);
+    }
+    const graph::GraphSample other = ToyGraph(n, 40, 99);
+    const std::vector<UpdateInput> steps = {Input(ids, chain.edges, Rows(other, {4})),
+                                            Input(present, chain.edges, Rows(other, {2}))};
+    for (const UpdateInput& step : steps) {
+        const UpdateOutput expected = reference.Update(step);
+        ASSERT_GT(expected.nodes.size(), 1u);
+        for (IncrementalPredictor* p : {&copy, &assigned}) {
+            const UpdateOutput out = p->Update(step);
+            EXPECT_EQ(out.nodes, expected.nodes);
+            EXPECT_EQ(out.edges, expected.edges);
+            EXPECT_EQ(out.stats.multiply_adds, expected.stats.multiply_adds);
+            EXPECT_EQ(MaxDifference(out, expected), 0.0);
+            EXPECT_EQ(p->nodes(), step.nodes.size());
+            EXPECT_LE(MaxDifference(p->Current(), p->Recompute()), 1e-5);
+        }
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllAttentions, IncrementalAttentionTest,
