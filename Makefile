@@ -27,15 +27,16 @@ build: configure
 DEMO_SCENE := out/demo/synth/scene_0000
 
 # The main job on the built-in default scene, and on the real 7-Scenes sample in ../shared; it
-# ends with the demo scene's result set (run writes the export set after graph.json).
+# ends with the demo scene's result set (run writes the export set after graph.json) and two
+# pictures of it drawn from the result folder.
 demo: build
 	mkdir -p out/demo
 	$(SGFUSION) synth --out out/demo/synth --scenes 1 --seed 1
 	$(SGFUSION) info $(DEMO_SCENE)
-	$(SGFUSION) snapshot $(DEMO_SCENE) --out out/demo/segments.png --mode segments
-	$(SGFUSION) snapshot $(DEMO_SCENE) --out out/demo/semantic.png --mode semantic
 	$(SGFUSION) snapshot $(SAMPLE) --out out/demo/snapshot.png
 	$(SGFUSION) run $(DEMO_SCENE) --out out/demo/run
+	$(SGFUSION) snapshot out/demo/run --out out/demo/segments.png --mode segments
+	$(SGFUSION) snapshot out/demo/run --out out/demo/semantic.png --mode semantic
 	@echo "demo: the demo scene's labelled glTF, scene graph and graph picture:"
 	@echo "  $(CURDIR)/out/demo/run/scene.glb"
 	@echo "  $(CURDIR)/out/demo/run/graph.json"

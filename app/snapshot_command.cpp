@@ -2,7 +2,8 @@
 // Map modes (rgb, segment, semantic, instance, panoptic, confidence, entropy, updated) run the
 // pipeline to a frame and draw it with the viewer's own 3D view code (ui::DrawSceneView), or
 // with --ui the whole viewer window (ImGui on a null platform); `points` back-projects the first
-// frames naively. `--every K --out DIR` writes every K-th frame into DIR.
+// frames naively. `--every K --out DIR` writes every K-th frame into DIR. PATH may also be a
+// result folder of `sgfusion run`: its saved last state is drawn, without running anything.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -18,7 +19,9 @@
 #include "app/command.h"
 #include "engine/core/error.h"
 #include "engine/core/point_cloud.h"
+#include "engine/export/result_scene.h"
 #include "engine/io/image_io.h"
+#include "engine/io/label_set.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/pipeline_runner.h"
 #include "engine/pipeline/run_outputs.h"
@@ -55,6 +58,8 @@ struct SnapshotArgs {
     std::string select;  // segment to highlight: an id or "largest"
     double pullback_m = 0.6;
     double hfov_deg = 80.0;
+    bool mode_given = false;  // --mode on the command line (a result folder has its own default)
+    bool view_given = false;  // --view on the command line
 };
 
 using SnapshotSink = std::function<void(const pipeline::SceneSnapshot&)>;
@@ -211,6 +216,111 @@ private:
     std::unique_ptr<render::Renderer> renderer_;
 };
 
+/// A result folder of `sgfusion run` (graph.json and segments.ply), not a sequence.
+bool IsResultDir(const std::string& path) {
+    std::error_code ec;
+    return fs::is_directory(path, ec) && fs::is_regular_file(fs::path(path) / "graph.json", ec) &&
+           fs::is_regular_file(fs::path(path) / "segments.ply", ec);
+}
+
+/// The predictions a result folder saved, in the pipeline's form (null when it has none, or
+/// `drop` asks for none). Its labels must be the built-in ones, which the viewer's colours use.
+std::optional<pipeline::GraphPredictions> SavedPredictions(const exporter::ResultScene& r,
+                                                           const std::string& graph_file,
+                                                           bool drop) {
+    if (drop || !r.HasPredictions()) return std::nullopt;
+    const bool same_labels = std::equal(r.class_names.begin(), r.class_names.end(),
+                                        io::kClassNames.begin(), io::kClassNames.end()) &&
+                             std::equal(r.predicate_names.begin(), r.predicate_names.end(),
+                                        io::kPredicateNames.begin(), io::kPredicateNames.end());
+    if (!same_labels) {
+        throw InputError(graph_file, std::nullopt,
+                         "labels differ from the built-in label set, which the viewer draws");
+    }
+    pipeline::GraphPredictions p;
+    p.model_id = r.model;
+    p.predicate_threshold = r.predicate_threshold;
+    for (const exporter::SegmentRecord& seg : r.segments) {
+        if (seg.class_probs.empty()) continue;
+        const SegmentId id(seg.id);
+        std::copy(seg.class_probs.begin(), seg.class_probs.end(), p.node_probs[id].begin());
+        p.node_weight[id] = seg.fusion_weight;
+        p.instance[id] = SegmentId(seg.instance);
+    }
+    for (const exporter::EdgeRecord& e : r.edges) {
+        if (e.predicate_probs.empty()) continue;
+        const std::pair key{SegmentId(e.from), SegmentId(e.to)};
+        std::copy(e.predicate_probs.begin(), e.predicate_probs.end(), p.edge_probs[key].begin());
+        p.edge_weight[key] = e.fusion_weight;
+    }
+    return p;
+}
+
+/// The saved last state of a result folder as a snapshot.
+std::shared_ptr<pipeline::SceneSnapshot> SavedSnapshot(const SnapshotArgs& args) {
+    const exporter::ResultScene r = exporter::ReadResultDir(args.path);
+    pipeline::SavedScene saved;
+    saved.frames = r.frames;
+    for (const Eigen::Matrix4d& m : r.trajectory) saved.trajectory.emplace_back(m);
+    saved.surfels.positions = r.surfels.positions_m;
+    saved.surfels.normals = r.surfels.normals;
+    saved.surfels.colors = r.surfels.colors;
+    saved.surfels.radii_m = r.surfels.radii_m;
+    saved.surfels.segments.reserve(r.surfels.size());
+    for (int label : r.surfels.labels) saved.surfels.segments.emplace_back(label);
+    for (const exporter::SegmentRecord& seg : r.segments) {
+        graph::SegmentProperties p;
+        p.id = SegmentId(seg.id);
+        p.surfel_count = seg.surfels;
+        p.centroid_m = seg.centroid_m;
+        p.std_m = seg.std_m;
+        p.bbox = {seg.bbox_min_m, seg.bbox_max_m};
+        p.max_length_m = p.bbox.Size().maxCoeff();
+        p.volume_m3 = p.bbox.Size().prod();
+        saved.nodes.push_back(p);
+    }
+    for (const exporter::EdgeRecord& e : r.edges) {
+        saved.edges.emplace_back(SegmentId(e.from), SegmentId(e.to));
+    }
+    const auto predictions =
+        SavedPredictions(r, (fs::path(args.path) / "graph.json").string(), args.pipeline.no_gnn);
+    auto snap =
+        pipeline::MakeSceneSnapshot(std::move(saved), predictions ? &*predictions : nullptr);
+    if (args.ui && !snap->model_id.empty()) ui::AddGraphLayout(*snap);
+    return snap;
+}
+
+/// `snapshot RESULT_DIR`: draws what the run saved. Without --mode, semantic when the run has
+/// predictions, else segment; without --view, the orbit view when it saved no trajectory.
+int RunSavedSnapshot(SnapshotArgs args, std::chrono::steady_clock::time_point start) {
+    if (args.every > 0 || args.frame >= 0) {
+        throw UsageError("--every and --frame need a sequence, not a result folder");
+    }
+    if (args.mode_given && (args.mode == "points" || args.mode == "updated")) {
+        throw UsageError("--mode " + args.mode +
+                         " needs a sequence; a result folder keeps the map, not the frames");
+    }
+    const auto snap = SavedSnapshot(args);
+    if (!args.mode_given) args.mode = snap->model_id.empty() ? "segment" : "semantic";
+    if (snap->trajectory.empty()) {
+        if (args.view_given && args.view == "camera") {
+            throw UsageError("--view camera needs the run's trajectory, which " + args.path +
+                             "/graph.json does not have; use --view orbit");
+        }
+        args.view = "orbit";
+    }
+    SnapshotPainter painter(args);
+    io::WritePng(args.out, painter.Paint(*snap));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cout << fmt::format(
+        "wrote {} (1 picture, {}x{}, {} mode, {} surfels, {} segments saved after {} frames, "
+        "{:.1f} s)\n",
+        args.out, args.width, args.height, args.mode, snap->surfels.size(), snap->segments.size(),
+        snap->frames_processed, seconds);
+    return 0;
+}
+
 int RunSnapshot(SnapshotArgs args) {
     const auto start = std::chrono::steady_clock::now();
     if (!args.size.empty()) {
@@ -221,6 +331,7 @@ int RunSnapshot(SnapshotArgs args) {
             throw UsageError("--size must be WxH (16..8192 each), not '" + args.size + "'");
         }
     }
+    if (IsResultDir(args.path)) return RunSavedSnapshot(std::move(args), start);
     if (args.mode == "points" && (args.ui || args.every > 0 || !args.select.empty())) {
         throw UsageError("--ui, --every and --select need a map mode (--mode rgb, segment, ...)");
     }
@@ -263,7 +374,10 @@ void RegisterSnapshotCommand(CLI::App& app, CommandRun& run) {
     auto args = std::make_shared<SnapshotArgs>();
     CLI::App* cmd = app.add_subcommand(
         "snapshot", "Render the viewer's picture of a sequence offscreen (OSMesa) to a PNG");
-    cmd->add_option("PATH", args->path, "sequence folder or .sens file")->required();
+    cmd->add_option("PATH", args->path,
+                    "sequence folder or .sens file, or a result folder of `sgfusion run` (its "
+                    "saved map is drawn; default mode semantic, or segment without predictions)")
+        ->required();
     cmd->add_option("--out", args->out, "output PNG file (with --every: a folder)")->required();
     cmd->add_option("--mode", args->mode,
                     "points (first frames back-projected, the default) or a viewer colour mode: "
@@ -294,7 +408,11 @@ void RegisterSnapshotCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--hfov", args->hfov_deg, "horizontal field of view, degrees")
         ->check(CLI::Range(10.0, 150.0));
     AddSourceOptions(*cmd, args->source);
-    cmd->callback([args, &run] { run = [args] { return RunSnapshot(*args); }; });
+    cmd->callback([args, &run, cmd] {
+        args->mode_given = cmd->count("--mode") > 0;
+        args->view_given = cmd->count("--view") > 0;
+        run = [args] { return RunSnapshot(*args); };
+    });
 }
 
 }  // namespace sgf::app

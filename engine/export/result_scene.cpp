@@ -104,6 +104,7 @@ SegmentRecord ParseSegment(const Reader& r, const json& s, const std::string& wh
     seg.centroid_m = r.Vec3(r.Get(s, "centroid_m", where), where + ".centroid_m");
     seg.bbox_min_m = r.Vec3(r.Get(s, "bbox_min_m", where), where + ".bbox_min_m");
     seg.bbox_max_m = r.Vec3(r.Get(s, "bbox_max_m", where), where + ".bbox_max_m");
+    if (const json* d = r.Optional(s, "std_m")) seg.std_m = r.Vec3(*d, where + ".std_m");
     if (const json* c = r.Optional(s, "class")) {
         seg.class_name = r.String(*c, where + ".class");
         seg.class_id = IndexOf(scene.class_names, seg.class_name);

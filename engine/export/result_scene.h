@@ -42,11 +42,12 @@ struct SegmentRecord {
     Eigen::Vector3f centroid_m = Eigen::Vector3f::Zero();
     Eigen::Vector3f bbox_min_m = Eigen::Vector3f::Zero();
     Eigen::Vector3f bbox_max_m = Eigen::Vector3f::Zero();
-    std::string class_name{kUnknownClass};  ///< predicted class, or kUnknownClass
-    int class_id = -1;                      ///< index in ResultScene::class_names, -1: unknown
-    std::vector<float> class_probs;         ///< fused distribution in class order; empty: none
-    float fusion_weight = 0.0f;             ///< fusion weight of the prediction, 0 without
-    int instance = 0;                       ///< id of the instance it belongs to
+    Eigen::Vector3f std_m = Eigen::Vector3f::Zero();  ///< per-axis std (zero when not given)
+    std::string class_name{kUnknownClass};            ///< predicted class, or kUnknownClass
+    int class_id = -1;               ///< index in ResultScene::class_names, -1: unknown
+    std::vector<float> class_probs;  ///< fused distribution in class order; empty: none
+    float fusion_weight = 0.0f;      ///< fusion weight of the prediction, 0 without
+    int instance = 0;                ///< id of the instance it belongs to
 };
 
 /// One directed edge of graph.json (from -> to; predicates read "from PREDICATE to").

@@ -73,6 +73,23 @@ void AddEdge(SegmentId from, SegmentId to, const GraphPredictions* predictions,
     out->push_back(e);
 }
 
+std::uint64_t NextSerial() {
+    static std::atomic<std::uint64_t> serials{0};
+    return ++serials;
+}
+
+void SortEdges(std::vector<SnapshotEdge>* edges) {
+    std::sort(edges->begin(), edges->end(), [](const SnapshotEdge& x, const SnapshotEdge& y) {
+        return std::pair{x.from, x.to} < std::pair{y.from, y.to};
+    });
+}
+
+void CopyPredictionInfo(const GraphPredictions* predictions, SceneSnapshot* snap) {
+    if (predictions == nullptr) return;
+    snap->model_id = predictions->model_id;
+    snap->predicate_threshold = predictions->predicate_threshold;
+}
+
 }  // namespace
 
 const SnapshotSegment* SceneSnapshot::Segment(SegmentId id) const {
@@ -103,9 +120,8 @@ SegmentId SceneSnapshot::LargestSegment() const {
 std::shared_ptr<SceneSnapshot> MakeSceneSnapshot(const Pipeline& pipe,
                                                  const GraphPredictions* predictions,
                                                  SnapshotContext context) {
-    static std::atomic<std::uint64_t> serials{0};
     auto snap = std::make_shared<SceneSnapshot>();
-    snap->serial = ++serials;
+    snap->serial = NextSerial();
     snap->frame = context.frame;
     snap->total_frames = context.total_frames;
     snap->frames_processed = pipe.frames();
@@ -130,15 +146,46 @@ std::shared_ptr<SceneSnapshot> MakeSceneSnapshot(const Pipeline& pipe,
         AddEdge(a, b, predictions, &snap->edges);
         if (predictions != nullptr) AddEdge(b, a, predictions, &snap->edges);
     }
-    std::sort(snap->edges.begin(), snap->edges.end(),
-              [](const SnapshotEdge& x, const SnapshotEdge& y) {
-                  return std::pair{x.from, x.to} < std::pair{y.from, y.to};
-              });
-    if (predictions != nullptr) {
-        snap->model_id = predictions->model_id;
-        snap->predicate_threshold = predictions->predicate_threshold;
-        snap->predicted_frame = context.predicted_frame;
+    SortEdges(&snap->edges);
+    CopyPredictionInfo(predictions, snap.get());
+    if (predictions != nullptr) snap->predicted_frame = context.predicted_frame;
+    return snap;
+}
+
+std::shared_ptr<SceneSnapshot> MakeSceneSnapshot(SavedScene scene,
+                                                 const GraphPredictions* predictions) {
+    auto snap = std::make_shared<SceneSnapshot>();
+    snap->serial = NextSerial();
+    snap->frame = scene.frames - 1;
+    snap->frame_index = scene.frames - 1;
+    snap->total_frames = static_cast<std::size_t>(std::max(scene.frames, 0));
+    snap->frames_processed = scene.frames;
+    if (!scene.trajectory.empty()) {
+        snap->T_camera_to_world = scene.trajectory.back();
+    } else {
+        // A camera held level in the outputs' z-up world, looking along the diagonal of x and
+        // y (OpenCV axes: its y points down), so that views derived from it (ui::DefaultOrbit)
+        // stand upright and look across a corner, as into a room.
+        const double h = std::sqrt(0.5);
+        Eigen::Matrix3d r;
+        r.col(0) = Eigen::Vector3d(h, -h, 0.0);
+        r.col(1) = -Eigen::Vector3d::UnitZ();
+        r.col(2) = Eigen::Vector3d(h, h, 0.0);
+        snap->T_camera_to_world.linear() = r;
     }
+    snap->trajectory = std::move(scene.trajectory);
+    snap->surfels = std::move(scene.surfels);
+    snap->surfels.last_seen.resize(snap->surfels.size(), 0);
+    snap->map_surfels = snap->surfels.size();
+    for (const graph::SegmentProperties& p : scene.nodes) {
+        snap->segments.emplace(p.id, MakeSegment(p, predictions));
+    }
+    std::sort(scene.edges.begin(), scene.edges.end());
+    scene.edges.erase(std::unique(scene.edges.begin(), scene.edges.end()), scene.edges.end());
+    for (const auto& [a, b] : scene.edges) AddEdge(a, b, predictions, &snap->edges);
+    SortEdges(&snap->edges);
+    CopyPredictionInfo(predictions, snap.get());
+    if (predictions != nullptr) snap->predicted_frame = scene.frames - 1;
     return snap;
 }
 

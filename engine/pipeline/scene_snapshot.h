@@ -116,4 +116,21 @@ std::shared_ptr<SceneSnapshot> MakeSceneSnapshot(const Pipeline& pipe,
                                                  const GraphPredictions* predictions,
                                                  SnapshotContext context);
 
+/// A finished run as its files keep it (segments.ply and graph.json, read back by the caller):
+/// what MakeSceneSnapshot needs without a pipeline.
+struct SavedScene {
+    SnapshotSurfels surfels;  ///< stable surfels; last_seen may be empty (then all 0)
+    std::vector<graph::SegmentProperties> nodes;
+    std::vector<std::pair<SegmentId, SegmentId>> edges;  ///< directed neighbour edges, any order
+    int frames = 0;                                      ///< frames the run processed
+    std::vector<Pose> trajectory;                        ///< may be empty
+};
+
+/// The snapshot of the last state of a saved run, with `predictions` (may be null: none). The
+/// current camera is the trajectory's last pose; without one, a level camera looking along the
+/// diagonal of +x and +y in the z-up world that `run` writes its outputs in. No intrinsics, images
+/// or timings.
+std::shared_ptr<SceneSnapshot> MakeSceneSnapshot(SavedScene scene,
+                                                 const GraphPredictions* predictions);
+
 }  // namespace sgf::pipeline
