@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -116,6 +117,19 @@ TEST(SnapshotSavedCliTest, AResultFolderDrawsWhatTheSequenceSnapshotDraws) {
         EXPECT_EQ(r.status, 2) << bad << ": " << r.out;
         EXPECT_EQ(CountLines(r.out), 1) << r.out;
     }
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
+
+    // Predictions under another label set would be drawn in the wrong colours: refused.
+    const fs::path graph = result / "graph.json";
+    nlohmann::json j = nlohmann::json::parse(sgf::io::ReadTextFile(graph.string()));
+    std::swap(j["labels"]["predicates"][0], j["labels"]["predicates"][1]);
+    std::ofstream(graph) << j.dump();
+    const auto labels =
+        RunSgfusion("snapshot " + result.string() + " --out " + (dir / "x.png").string());
+    EXPECT_EQ(labels.status, 3) << labels.out;
+    EXPECT_EQ(CountLines(labels.out), 1) << labels.out;
+    EXPECT_NE(labels.out.find("graph.json"), std::string::npos) << labels.out;
+    EXPECT_NE(labels.out.find("label set"), std::string::npos) << labels.out;
     EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
 
