@@ -127,7 +127,7 @@ ScanRow ProcessScan(const ScanEntry& scan, const BatchArgs& args,
         {(dir / "graph.json").string(),
          io::TextBytes(pipeline::GraphJson(pipe.graph(), params, scan.scan_id, pipe.frames(), 1,
                                            predictions ? &*predictions : nullptr,
-                                           &source->Gravity()))},
+                                           &source->Gravity(), &run.trajectory))},
         {(dir / "timing.json").string(), io::TextBytes(run.timings.ToJson())},
     });
     const exporter::ExportSummary summary =

@@ -125,7 +125,8 @@ int RunRun(const RunArgs& args) {
         {(dir / "segments.ply").string(), pipeline::SegmentsPly(pipe.map())},
         {(dir / "graph.json").string(),
          Bytes(pipeline::GraphJson(pipe.graph(), params, scan_id, pipe.frames(), 1,
-                                   predictions ? &*predictions : nullptr, &source->Gravity()))},
+                                   predictions ? &*predictions : nullptr, &source->Gravity(),
+                                   &run.trajectory))},
         {(dir / "timing.json").string(), Bytes(TimingJson(run, runner))},
     });
 

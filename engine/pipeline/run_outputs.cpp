@@ -131,7 +131,8 @@ std::size_t Argmax(const std::array<float, N>& row) {
 
 std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& params,
                       const std::string& scan_id, int frames_processed, int indent,
-                      const GraphPredictions* predictions, const io::GravityAlignment* world) {
+                      const GraphPredictions* predictions, const io::GravityAlignment* world,
+                      const std::vector<Pose>* trajectory) {
     nlohmann::json segments = nlohmann::json::array();
     for (const auto& [id, p] : graph.nodes()) {
         nlohmann::json seg = SegmentJson(p, graph);
@@ -204,6 +205,11 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
                       {"turned", world->turned},
                       {"world_from_input", io::RowsOf4(world->world_from_input.matrix())},
                       {"how", world->how}};
+    }
+    if (trajectory != nullptr) {
+        nlohmann::json poses = nlohmann::json::array();
+        for (const Pose& pose : *trajectory) poses.push_back(io::RowsOf4(pose.matrix()));
+        j["trajectory"] = std::move(poses);
     }
     if (predictions != nullptr) {
         j["model"] = predictions->model_id;

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/camera.h"
 #include "engine/gnn/model.h"
 #include "engine/graph/graph_sample.h"
 #include "engine/graph/instances.h"
@@ -66,11 +67,13 @@ GraphPredictions PredictGraph(const recon::SurfelMap& map, const graph::SceneGra
 /// neighbour edges with the 11-d descriptor of from -> to. Without predictions one entry per
 /// neighbour pair (from < to); with them one entry per direction, class and predicate
 /// distributions, fusion weights, instances and the label sets (docs/FORMATS.md). With `world`,
-/// a `world` object says how the source turned the input poses (gravity alignment).
+/// a `world` object says how the source turned the input poses (gravity alignment); with
+/// `trajectory`, the camera pose of every processed frame.
 std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& params,
                       const std::string& scan_id, int frames_processed, int indent = 1,
                       const GraphPredictions* predictions = nullptr,
-                      const io::GravityAlignment* world = nullptr);
+                      const io::GravityAlignment* world = nullptr,
+                      const std::vector<Pose>* trajectory = nullptr);
 
 /// The scan id of a sequence path: its last component without a trailing slash or extension.
 std::string ScanIdFromPath(const std::string& path);

@@ -30,6 +30,7 @@ SequenceRunResult Run(io::FrameSource& source, Stepper& stepper, const SequenceP
             const auto& depth = frame->depth_m.pixels();
             result.frames_without_depth +=
                 std::none_of(depth.begin(), depth.end(), [](float d) { return d > 0.0f; });
+            result.trajectory.push_back(frame->T_camera_to_world);
             StageTimings t = stepper.Step(*frame).timings;
             t.read_ms = read_ms;
             result.timings.Add(t);

@@ -3,7 +3,9 @@
 
 #include <cstddef>
 #include <functional>
+#include <vector>
 
+#include "engine/core/camera.h"
 #include "engine/io/frame_source.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/pipeline_runner.h"
@@ -19,6 +21,7 @@ struct SequenceRunResult {
     TimingLog timings;             ///< one entry per processed frame, read_ms included
     int skipped_frames = 0;        ///< unreadable frames skipped (SourceOptions::skip_bad_frames)
     int frames_without_depth = 0;  ///< processed frames with no valid depth pixel
+    std::vector<Pose> trajectory;  ///< T_camera_to_world of each processed frame, in order
 };
 
 /// Reads every frame of `source` (TryRead: bad frames are skipped when the source's options

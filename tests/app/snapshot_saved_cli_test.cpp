@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -35,28 +36,12 @@ double Covered(const sgf::ColorImage& a) {
     return static_cast<double>(n) / static_cast<double>(a.size());
 }
 
-// Adds graph.json's optional `trajectory` from the scene's pose files (frames 0..frames-1).
-void AddTrajectory(const fs::path& result, const fs::path& scene, int frames) {
-    const fs::path graph = result / "graph.json";
-    nlohmann::json j = nlohmann::json::parse(sgf::io::ReadTextFile(graph.string()));
-    nlohmann::json trajectory = nlohmann::json::array();
-    for (int k = 0; k < frames; ++k) {
-        std::istringstream in(
-            sgf::io::ReadTextFile((scene / "pose" / (std::to_string(k) + ".txt")).string()));
-        nlohmann::json rows = nlohmann::json::array();
-        for (int r = 0; r < 4; ++r) {
-            nlohmann::json row = nlohmann::json::array();
-            for (int c = 0; c < 4; ++c) {
-                double v = 0.0;
-                in >> v;
-                row.push_back(v);
-            }
-            rows.push_back(row);
-        }
-        trajectory.push_back(rows);
-    }
-    j["trajectory"] = trajectory;
-    std::ofstream(graph) << j.dump();
+// The 16 numbers of a pose file (4x4, row by row).
+std::vector<double> PoseFile(const fs::path& file) {
+    std::istringstream in(sgf::io::ReadTextFile(file.string()));
+    std::vector<double> v(16);
+    for (double& x : v) in >> x;
+    return v;
 }
 
 TEST(SnapshotSavedCliTest, AResultFolderDrawsWhatTheSequenceSnapshotDraws) {
@@ -71,43 +56,67 @@ TEST(SnapshotSavedCliTest, AResultFolderDrawsWhatTheSequenceSnapshotDraws) {
     const auto run = RunSgfusion("run " + scene.string() + " --sync --out " + result.string());
     ASSERT_EQ(run.status, 0) << run.out;
 
-    // Without --mode a run with predictions is drawn by class; without a trajectory in
-    // graph.json, from the orbit view. Nothing is run: the run's 30 frames are as saved.
-    const fs::path semantic = dir / "saved_semantic.png";
-    const auto saved =
-        RunSgfusion("snapshot " + result.string() + " --size 200x150 --out " + semantic.string());
-    ASSERT_EQ(saved.status, 0) << saved.out;
-    EXPECT_NE(saved.out.find("semantic mode"), std::string::npos) << saved.out;
-    EXPECT_NE(saved.out.find("saved after 30 frames"), std::string::npos) << saved.out;
-    const sgf::ColorImage orbit = sgf::io::ReadColorImage(semantic.string());
-    ASSERT_EQ(orbit.width(), 200);
-    EXPECT_GT(Covered(orbit), 0.1);
-    // --no-gnn leaves the predictions out: by segment.
-    const auto plain =
-        RunSgfusion("snapshot " + result.string() + " --no-gnn --size 200x150 --out " +
-                    (dir / "plain.png").string());
-    ASSERT_EQ(plain.status, 0) << plain.out;
-    EXPECT_NE(plain.out.find("segment mode"), std::string::npos) << plain.out;
-    EXPECT_GT(MeanDiff(orbit, sgf::io::ReadColorImage((dir / "plain.png").string())), 3.0);
+    // run saves every processed frame's camera pose in graph.json (and so in scene.glb).
+    const fs::path graph = result / "graph.json";
+    nlohmann::json j = nlohmann::json::parse(sgf::io::ReadTextFile(graph.string()));
+    ASSERT_TRUE(j.contains("trajectory"));
+    ASSERT_EQ(j["trajectory"].size(), 30u);
+    const std::vector<double> last = PoseFile(scene / "pose" / "29.txt");
+    for (int k = 0; k < 16; ++k) {
+        EXPECT_NEAR(j["trajectory"][29][k / 4][k % 4].get<double>(), last[k], 1e-6) << k;
+    }
+    EXPECT_NE(sgf::io::ReadTextFile((result / "scene.glb").string()).find("camera_trajectory"),
+              std::string::npos);
 
-    // With the trajectory saved, the default camera view is the one a snapshot of the sequence
-    // takes, and the two pictures are the same: the files hold the whole state that is drawn.
-    AddTrajectory(result, scene, 30);
+    // Without --mode a run with predictions is drawn by class, from behind the first camera as a
+    // snapshot of the sequence is; the two pictures are the same, pixel for pixel: the files hold
+    // the whole state that is drawn. Nothing is run: the run's 30 frames are as saved.
     for (const char* mode : {"semantic", "segment", "instance"}) {
         const fs::path live = dir / (std::string("live_") + mode + ".png");
         const fs::path from_files = dir / (std::string("files_") + mode + ".png");
-        const std::string common = std::string(" --mode ") + mode + " --no-overlays --size 200x150";
-        ASSERT_EQ(
-            RunSgfusion("snapshot " + scene.string() + common + " --out " + live.string()).status,
-            0);
-        const auto r =
-            RunSgfusion("snapshot " + result.string() + common + " --out " + from_files.string());
+        const std::string size = " --size 200x150 --no-overlays";  // the frustum needs intrinsics
+        ASSERT_EQ(RunSgfusion("snapshot " + scene.string() + " --mode " + mode + size + " --out " +
+                              live.string())
+                      .status,
+                  0);
+        const std::string mode_option =
+            std::string(mode) == "semantic" ? "" : " --mode " + std::string(mode);
+        const auto r = RunSgfusion("snapshot " + result.string() + mode_option + size + " --out " +
+                                   from_files.string());
         ASSERT_EQ(r.status, 0) << r.out;
+        EXPECT_NE(r.out.find(std::string(mode) + " mode"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("saved after 30 frames"), std::string::npos) << r.out;
         const sgf::ColorImage a = sgf::io::ReadColorImage(live.string());
         const sgf::ColorImage b = sgf::io::ReadColorImage(from_files.string());
+        ASSERT_EQ(b.width(), 200);
         EXPECT_GT(Covered(a), 0.1) << mode;
         EXPECT_EQ(MeanDiff(a, b), 0.0) << mode;
     }
+    // --no-gnn leaves the predictions out: by segment.
+    const auto plain =
+        RunSgfusion("snapshot " + result.string() +
+                    " --no-gnn --no-overlays --size 200x150 --out " + (dir / "plain.png").string());
+    ASSERT_EQ(plain.status, 0) << plain.out;
+    EXPECT_NE(plain.out.find("segment mode"), std::string::npos) << plain.out;
+    EXPECT_EQ(MeanDiff(sgf::io::ReadColorImage((dir / "files_segment.png").string()),
+                       sgf::io::ReadColorImage((dir / "plain.png").string())),
+              0.0);
+
+    // A graph.json without the trajectory (older runs, other tools) is drawn from the orbit view.
+    j.erase("trajectory");
+    std::ofstream(graph) << j.dump();
+    const fs::path orbit_png = dir / "orbit.png";
+    const auto orbit =
+        RunSgfusion("snapshot " + result.string() + " --size 200x150 --out " + orbit_png.string());
+    ASSERT_EQ(orbit.status, 0) << orbit.out;
+    EXPECT_GT(Covered(sgf::io::ReadColorImage(orbit_png.string())), 0.1);
+    EXPECT_GT(MeanDiff(sgf::io::ReadColorImage(orbit_png.string()),
+                       sgf::io::ReadColorImage((dir / "files_semantic.png").string())),
+              3.0);
+    const auto camera = RunSgfusion("snapshot " + result.string() + " --view camera --out " +
+                                    (dir / "x.png").string());
+    EXPECT_EQ(camera.status, 2) << camera.out;
+    EXPECT_NE(camera.out.find("trajectory"), std::string::npos) << camera.out;
 
     // What a result folder cannot do is a one-line usage error.
     for (const std::string& bad : {std::string(" --mode points"), std::string(" --mode updated"),
@@ -120,8 +129,6 @@ TEST(SnapshotSavedCliTest, AResultFolderDrawsWhatTheSequenceSnapshotDraws) {
     EXPECT_FALSE(fs::exists(dir / "x.png"));
 
     // Predictions under another label set would be drawn in the wrong colours: refused.
-    const fs::path graph = result / "graph.json";
-    nlohmann::json j = nlohmann::json::parse(sgf::io::ReadTextFile(graph.string()));
     std::swap(j["labels"]["predicates"][0], j["labels"]["predicates"][1]);
     std::ofstream(graph) << j.dump();
     const auto labels =
