@@ -197,7 +197,8 @@ std::string EngineWorker::Export(const std::string& dir, bool full) {
         const std::filesystem::path out(dir);
         const std::string json = pipeline::GraphJson(
             s.pipe->graph(), options_.params, pipeline::ScanIdFromPath(options_.path),
-            s.pipe->frames(), 1, s.predictions ? &*s.predictions : nullptr, &s.source->Gravity());
+            s.pipe->frames(), 1, s.predictions ? &*s.predictions : nullptr, &s.source->Gravity(),
+            &s.trajectory);
         std::vector<std::pair<std::string, std::vector<std::uint8_t>>> files = {
             {(out / "graph.json").string(), {json.begin(), json.end()}}};
         if (full)
