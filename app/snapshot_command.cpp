@@ -58,6 +58,7 @@ struct SnapshotArgs {
     std::string select;  // segment to highlight: an id or "largest"
     double pullback_m = 0.6;
     double hfov_deg = 80.0;
+    bool back_faces = false;  // orbit view: draw surfels facing away too
     bool mode_given = false;  // --mode on the command line (a result folder has its own default)
     bool view_given = false;  // --view on the command line
 };
@@ -189,6 +190,8 @@ public:
         ui::ViewerState state;
         state.view.mode = *ui::ParseColorMode(args_.mode);
         state.view.show_graph = state.view.show_camera = !args_.no_overlays;
+        // From the orbit, outside the room, the near walls would hide it.
+        state.view.cull_back_faces = args_.view == "orbit" && !args_.back_faces;
         if (args_.select == "largest") {
             state.view.selected = snap.LargestSegment();
         } else if (!args_.select.empty()) {
@@ -405,6 +408,9 @@ void RegisterSnapshotCommand(CLI::App& app, CommandRun& run) {
                     "camera (behind the first frame) or orbit (the viewer's default view)")
         ->check(CLI::IsMember({"camera", "orbit"}));
     cmd->add_option("--pullback", args->pullback_m, "camera view: metres behind the first frame");
+    cmd->add_flag("--back-faces", args->back_faces,
+                  "orbit view: draw surfels facing away from it too (by default they are left "
+                  "out, so that walls seen from outside do not hide the room)");
     cmd->add_option("--hfov", args->hfov_deg, "horizontal field of view, degrees")
         ->check(CLI::Range(10.0, 150.0));
     AddSourceOptions(*cmd, args->source);

@@ -5,6 +5,7 @@ uniform mat4 u_camera_from_world;
 uniform mat4 u_clip_from_camera;
 uniform float u_ambient;      // ambient term of the head-light shading, [0,1]
 uniform int u_shaded;         // 0: flat colour, 1: head-light Lambert shading
+uniform int u_cull_back;      // surfels: 1 leaves out those facing away from the camera
 
 vec3 Shade(vec3 color, vec3 normal_camera, vec3 position_camera) {
     if (u_shaded == 0) return color;

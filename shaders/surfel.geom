@@ -20,6 +20,10 @@ void main() {
     vec3 t = normalize(cross(n, helper));
     vec3 b = cross(n, t);
     vec3 center = gl_in[0].gl_Position.xyz;
+    if (u_cull_back == 1) {
+        vec3 center_camera = (u_camera_from_world * vec4(center, 1.0)).xyz;
+        if (dot(mat3(u_camera_from_world) * n, -center_camera) < 0.0) return;
+    }
     float r = g_radius[0];
     vec2 corners[4] = vec2[](vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(-1.0, 1.0), vec2(1.0, 1.0));
     for (int i = 0; i < 4; ++i) {

@@ -288,10 +288,11 @@ void DrawSceneView(render::Renderer& renderer, const render::RenderView& view,
                    const pipeline::SceneSnapshot& snap, const SceneViewOptions& options,
                    const render::SurfelCloud* cloud) {
     renderer.BeginFrame(view, {24, 26, 32});
+    const render::DrawStyle surfels{.ambient = 0.55f, .cull_back_faces = options.cull_back_faces};
     if (cloud != nullptr) {
-        renderer.Draw(*cloud, {.ambient = 0.55f});
+        renderer.Draw(*cloud, surfels);
     } else {
-        renderer.Draw(BuildSurfelCloud(snap, options), {.ambient = 0.55f});
+        renderer.Draw(BuildSurfelCloud(snap, options), surfels);
     }
     if (options.show_camera) {
         renderer.Draw(CameraLines(snap), {.shaded = false, .line_width_px = 1.5f});

@@ -41,11 +41,12 @@ inline constexpr Rgb8 kHighlightColor{255, 0, 255};
 /// What the 3D view shows besides the surfels.
 struct SceneViewOptions {
     ColorMode mode = ColorMode::kRgb;
-    SegmentId selected;           ///< highlighted segment, 0: none
-    bool show_graph = true;       ///< nodes and edges in 3D
-    bool show_camera = true;      ///< frustum of the current camera and the trajectory
-    float edge_threshold = 0.5f;  ///< predicted edges: drawn when a predicate reaches this
-    bool show_same_part = false;  ///< predicted edges: also `same part` and `none` ones
+    SegmentId selected;            ///< highlighted segment, 0: none
+    bool show_graph = true;        ///< nodes and edges in 3D
+    bool show_camera = true;       ///< frustum of the current camera and the trajectory
+    float edge_threshold = 0.5f;   ///< predicted edges: drawn when a predicate reaches this
+    bool show_same_part = false;   ///< predicted edges: also `same part` and `none` ones
+    bool cull_back_faces = false;  ///< surfels facing away left out (render::DrawStyle)
 };
 
 /// A well-spread colour per id (golden-ratio hues), grey for 0.

@@ -60,6 +60,9 @@ struct DrawStyle {
     float line_width_px = 2.0f;  ///< line width, pixels
     float point_size_px = 4.0f;  ///< point diameter, pixels
     bool depth_test = true;      ///< false: draw on top (overlays)
+    /// Surfels: leave out those whose normal faces away from the camera, so that the walls of a
+    /// room seen from outside (their normals point in) do not hide what is inside.
+    bool cull_back_faces = false;
 };
 
 }  // namespace sgf::render

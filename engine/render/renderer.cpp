@@ -37,7 +37,7 @@ GLuint CompileStage(GLenum stage, std::string_view file) {
 
 struct Program {
     GLuint id = 0;
-    GLint camera_from_world = -1, clip_from_camera = -1, ambient = -1, shaded = -1;
+    GLint camera_from_world = -1, clip_from_camera = -1, ambient = -1, shaded = -1, cull_back = -1;
     GLint viewport_px = -1, line_width_px = -1, point_size_px = -1;
 };
 
@@ -64,6 +64,7 @@ Program LinkProgram(std::string_view vert, std::string_view geom, std::string_vi
     p.clip_from_camera = glGetUniformLocation(p.id, "u_clip_from_camera");
     p.ambient = glGetUniformLocation(p.id, "u_ambient");
     p.shaded = glGetUniformLocation(p.id, "u_shaded");
+    p.cull_back = glGetUniformLocation(p.id, "u_cull_back");
     p.viewport_px = glGetUniformLocation(p.id, "u_viewport_px");
     p.line_width_px = glGetUniformLocation(p.id, "u_line_width_px");
     p.point_size_px = glGetUniformLocation(p.id, "u_point_size_px");
@@ -191,6 +192,7 @@ struct Renderer::Impl {
         glUniformMatrix4fv(p.clip_from_camera, 1, GL_FALSE, clip.data());
         glUniform1f(p.ambient, style.ambient);
         glUniform1i(p.shaded, style.shaded ? 1 : 0);
+        if (p.cull_back >= 0) glUniform1i(p.cull_back, style.cull_back_faces ? 1 : 0);
         if (p.viewport_px >= 0) {
             glUniform2f(p.viewport_px, static_cast<float>(width), static_cast<float>(height));
         }

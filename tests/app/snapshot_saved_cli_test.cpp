@@ -11,6 +11,7 @@
 
 #include "engine/io/image_io.h"
 #include "tests/support/cli.h"
+#include "tests/support/result_fixture.h"
 
 namespace {
 
@@ -138,6 +139,25 @@ TEST(SnapshotSavedCliTest, AResultFolderDrawsWhatTheSequenceSnapshotDraws) {
     EXPECT_NE(labels.out.find("graph.json"), std::string::npos) << labels.out;
     EXPECT_NE(labels.out.find("label set"), std::string::npos) << labels.out;
     EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+// From the orbit, outside the room, surfels facing away are left out, so near walls do not hide
+// the room; --back-faces draws them. The fixture's wall faces +x, away from the orbit that a
+// result without trajectory is seen from (from -x -y).
+TEST(SnapshotSavedCliTest, TheOrbitLeavesOutWallsFacingAway) {
+    const fs::path dir = FreshTempDir("snapshot", "cull");
+    sgf::test::WriteResultFixture((dir / "result").string(),
+                                  {.predictions = true, .trajectory = false});
+    const std::string base = "snapshot " + (dir / "result").string() + " --mode segment";
+    ASSERT_EQ(RunSgfusion(base + " --size 200x150 --out " + (dir / "culled.png").string()).status,
+              0);
+    ASSERT_EQ(
+        RunSgfusion(base + " --back-faces --size 200x150 --out " + (dir / "walls.png").string())
+            .status,
+        0);
+    const sgf::ColorImage culled = sgf::io::ReadColorImage((dir / "culled.png").string());
+    const sgf::ColorImage walls = sgf::io::ReadColorImage((dir / "walls.png").string());
+    EXPECT_GT(MeanDiff(walls, culled), 0.3);  // equal when nothing is left out
 }
 
 }  // namespace

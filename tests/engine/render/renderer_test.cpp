@@ -168,6 +168,26 @@ TEST_F(RendererTest, SurfelSeenEdgeOnIsThin) {
     EXPECT_LT(covered, 40);
 }
 
+TEST_F(RendererTest, CullingLeavesOutSurfelsFacingAway) {
+    // Two surfels in front of the camera: one facing it, one facing away (a wall seen from
+    // outside the room). With cull_back_faces only the first is drawn; without, both are.
+    SurfelCloud two;
+    two.positions = {{-0.5, 0, 2}, {0.5, 0, 2}};
+    two.normals = {{0, 0, -1}, {0, 0, 1}};
+    two.radii_m = {0.2f, 0.2f};
+    two.ids = {5, 6};
+    renderer().BeginFrame(SmallView());
+    renderer().Draw(two);
+    const IdImage all = renderer().ReadIds();
+    EXPECT_GT(CountId(all, 5), 100);
+    EXPECT_GT(CountId(all, 6), 100);
+    renderer().BeginFrame(SmallView());
+    renderer().Draw(two, {.cull_back_faces = true});
+    const IdImage culled = renderer().ReadIds();
+    EXPECT_EQ(CountId(culled, 5), CountId(all, 5));
+    EXPECT_EQ(CountId(culled, 6), 0);
+}
+
 TEST_F(RendererTest, LinesGolden) {
     LineSet lines;
     const Rgb8 axis_colors[3] = {{255, 60, 60}, {60, 255, 60}, {80, 120, 255}};
