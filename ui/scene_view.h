@@ -47,6 +47,8 @@ struct SceneViewOptions {
     float edge_threshold = 0.5f;   ///< predicted edges: drawn when a predicate reaches this
     bool show_same_part = false;   ///< predicted edges: also `same part` and `none` ones
     bool cull_back_faces = false;  ///< surfels facing away left out (render::DrawStyle)
+    /// Every field: the viewer redraws its 3D view when any of them changes.
+    friend bool operator==(const SceneViewOptions&, const SceneViewOptions&) = default;
 };
 
 /// A well-spread colour per id (golden-ratio hues), grey for 0.

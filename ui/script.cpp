@@ -66,6 +66,9 @@ std::string Check(const ScriptCommand& c) {
     if (n == "same-part") {
         return a.size() == 1 && (a[0] == "on" || a[0] == "off") ? "" : "expects on or off";
     }
+    if (n == "back-faces") {
+        return a.size() == 1 && (a[0] == "show" || a[0] == "hide") ? "" : "expects show or hide";
+    }
     if (n == "camera") {
         if (a.size() == 1 && (a[0] == "reset" || a[0] == "follow")) return "";
         if (a.size() == 2 && a[0] == "zoom" && IsNumber(a[1])) return "";

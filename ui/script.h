@@ -3,7 +3,8 @@
 /// comment. Commands:
 ///   play | pause | step N | seek FRAME | wait N (engine frames) | wait Nms | wait idle
 ///   mode MODE | select node ID | select largest | select none | select edge FROM TO
-///   threshold P | same-part on|off | camera reset|follow|zoom F|orbit DYAW_DEG DPITCH_DEG
+///   threshold P | same-part on|off | back-faces show|hide (the "hide back faces" box)
+///   camera reset|follow|zoom F|orbit DYAW_DEG DPITCH_DEG
 ///   export gltf|json|view|window (the export buttons, into --export-dir)
 ///   screenshot FILE.png [window|view] | dump-selection FILE.json | dump-stats FILE.json | quit
 

@@ -86,6 +86,8 @@ private:
             state.view.edge_threshold = std::stof(a[0]);
         } else if (c.name == "same-part") {
             state.view.show_same_part = a[0] == "on";
+        } else if (c.name == "back-faces") {
+            state.view.cull_back_faces = a[0] == "hide";
         } else if (c.name == "camera") {
             if (a[0] == "reset") {
                 state.camera_ready = false;

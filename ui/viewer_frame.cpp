@@ -120,11 +120,8 @@ struct ViewerFrame::Impl {
         Eigen::Matrix4d pose = Eigen::Matrix4d::Zero();
         int width = 0, height = 0;
         bool operator==(const ViewKey& o) const {
-            const SceneViewOptions &a = options, &b = o.options;
-            return serial == o.serial && a.mode == b.mode && a.selected == b.selected &&
-                   a.show_graph == b.show_graph && a.show_camera == b.show_camera &&
-                   a.edge_threshold == b.edge_threshold && a.show_same_part == b.show_same_part &&
-                   pose == o.pose && width == o.width && height == o.height;
+            return serial == o.serial && options == o.options && pose == o.pose &&
+                   width == o.width && height == o.height;
         }
     };
     ViewKey drawn;

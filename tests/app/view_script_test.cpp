@@ -92,6 +92,14 @@ TEST(ViewScriptTest, AScriptedSessionShowsTheSelectedNodeAsThePipelineSeesIt) {
                              "screenshot "
                           << (dir / "segment.png").string()
                           << " view\n"
+                             "camera orbit 180 0\n"
+                             "screenshot "
+                          << (dir / "behind.png").string()
+                          << " view\n"
+                             "back-faces hide\n"
+                             "screenshot "
+                          << (dir / "behind_culled.png").string()
+                          << " view\n"
                              "quit\n";
     const auto r = RunSgfusion("view " + scene + " --size 960x600 --export-dir " +
                                (dir / "exports").string() + " --script " + script.string());
@@ -115,6 +123,11 @@ TEST(ViewScriptTest, AScriptedSessionShowsTheSelectedNodeAsThePipelineSeesIt) {
     EXPECT_GT(CountHighlight(selected), 300);
     EXPECT_GT(CountHighlight(window), 300);
     EXPECT_GT(MeanDiff(plain, segment), 5.0);
+    // Seen from the other side, the walls the camera saw face away; hiding back faces leaves
+    // them out and shows what they hid.
+    EXPECT_GT(MeanDiff(sgf::io::ReadColorImage((dir / "behind.png").string()),
+                       sgf::io::ReadColorImage((dir / "behind_culled.png").string())),
+              3.0);
 
     // The shown state of the selection is the pipeline's: `sgfusion run --sync` (the viewer runs
     // the online pipeline inline too) on the same 40 frames
