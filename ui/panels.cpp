@@ -117,7 +117,6 @@ void DrawStatsPanel(ViewerState& state, const pipeline::SceneSnapshot& snap,
     }
     ImGui::SameLine();
     ImGui::Checkbox("follow camera", &state.follow_camera);
-    ImGui::SameLine();
     // From outside the room (the orbit), the near walls face away: hiding them shows the room.
     ImGui::Checkbox("hide back faces", &state.view.cull_back_faces);
     ImGui::Separator();
