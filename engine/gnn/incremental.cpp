@@ -234,18 +234,14 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
         out.stats.unchanged_fed = static_cast<int>(repeat_nodes.size());
         out.stats.node_ms = MsSince(t);
     }
-    // The fed nodes by id, for the edge loop below (a few ids: no map lookups per edge).
-    std::vector<SegmentId> changed_ids, repeat_ids;
-    for (const NodeState* n : changed_nodes) changed_ids.push_back(n->id);
-    for (const NodeState* n : repeat_nodes) repeat_ids.push_back(n->id);
-    std::sort(changed_ids.begin(), changed_ids.end());
-    std::sort(repeat_ids.begin(), repeat_ids.end());
-    const auto changed = [&](SegmentId id) {
-        return std::binary_search(changed_ids.begin(), changed_ids.end(), id);
+    // Both sets ascend by id (the fed rows do): a few entries, searched without map lookups.
+    const auto in_set = [](const NodeSet& set, SegmentId id) {
+        const auto it = std::lower_bound(set.begin(), set.end(), id,
+                                         [](const NodeState* n, SegmentId v) { return n->id < v; });
+        return it != set.end() && (*it)->id == id;
     };
-    const auto repeated = [&](SegmentId id) {
-        return std::binary_search(repeat_ids.begin(), repeat_ids.end(), id);
-    };
+    const auto changed = [&](SegmentId id) { return in_set(changed_nodes, id); };
+    const auto repeated = [&](SegmentId id) { return in_set(repeat_nodes, id); };
 
     // Level 0, edges: new ones and those touching a fed node. An edge of an unchanged fed node
     // is encoded again only when its descriptor changed (its other end grew or moved).

@@ -183,7 +183,6 @@ std::shared_ptr<SceneSnapshot> MakeSceneSnapshot(SavedScene scene,
     std::sort(scene.edges.begin(), scene.edges.end());
     scene.edges.erase(std::unique(scene.edges.begin(), scene.edges.end()), scene.edges.end());
     for (const auto& [a, b] : scene.edges) AddEdge(a, b, predictions, &snap->edges);
-    SortEdges(&snap->edges);
     CopyPredictionInfo(predictions, snap.get());
     if (predictions != nullptr) snap->predicted_frame = scene.frames - 1;
     return snap;
