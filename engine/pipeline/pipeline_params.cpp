@@ -25,7 +25,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SegmentationParams, normal_dot_m
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(FusionParams, index_map_scale, assoc_depth_rel,
                                                 assoc_depth_abs_m, assoc_normal_dot_min,
                                                 confidence_max, stable_confidence,
-                                                unstable_timeout_frames, radius_scale)
+                                                unstable_timeout_frames, radius_scale,
+                                                cover_radius_ratio)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PropagationParams, overlap_ratio_min,
                                                 overlap_px_min, merge_ratio_min, merge_confidence,
                                                 merge_label_share_min, new_segment_px_min,
@@ -135,6 +136,7 @@ void ValidatePipelineParams(const PipelineParams& p, const std::string& source) 
     c.Above("recon.fusion.confidence_max", fu.confidence_max, fu.stable_confidence);
     c.AtLeast("recon.fusion.unstable_timeout_frames", fu.unstable_timeout_frames, 1);
     c.Above("recon.fusion.radius_scale", fu.radius_scale, 0.0f);
+    c.AtLeast("recon.fusion.cover_radius_ratio", fu.cover_radius_ratio, 0.0f);
     const recon::PropagationParams& pr = p.recon.propagation;
     c.AboveUpTo("recon.propagation.overlap_ratio_min", pr.overlap_ratio_min, 0.0f, 1.0f);
     c.AtLeast("recon.propagation.overlap_px_min", pr.overlap_px_min, 1);

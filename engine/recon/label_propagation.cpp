@@ -327,6 +327,10 @@ void LabelPropagator::AssignSurfels(const Image<int>& regions, const PixelSurfel
         const auto i = static_cast<std::size_t>(s);
         const std::int32_t current = labels[i];
         const int r = regions.data()[p];
+        if (pixels.covered.data()[p]) {  // seen, but neither fused nor created: no vote
+            segment_ids->data()[p] = current;
+            continue;
+        }
         if (r == 0) {
             Touch(current);
             segment_ids->data()[p] = current;

@@ -64,6 +64,11 @@ struct FusionParams {
                                          ///< (observations), > 0
     int unstable_timeout_frames = 30;    ///< unstable surfels unseen this long are removed, >= 1
     float radius_scale = 0.71f;          ///< new surfel radius = this * z / f / max(cos, 0.3), > 0
+    /// A pixel without a match in its own index cells makes no new surfel when its point lies
+    /// on the disk of a surfel landing in the cells of its 8 neighbouring pixels (within the
+    /// association window) whose radius is at most this times the new surfel's: the map does
+    /// not densify where it is already as fine as this view. 0 = off, >= 0
+    float cover_radius_ratio = 0.0f;
 };
 
 /// Label propagation from frame regions to global segments, and merging.

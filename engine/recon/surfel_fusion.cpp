@@ -110,6 +110,42 @@ std::int32_t SurfelFusion::FindMatch(const FrameGeometry& g, const SurfelMap& ma
     return match;
 }
 
+std::int32_t SurfelFusion::FindCover(const FrameGeometry& g, const SurfelMap& map, int x, int y,
+                                     float radius) const {
+    const int s = params_.index_map_scale;
+    const std::size_t p = static_cast<std::size_t>(y) * g.width() + x;
+    const float z = g.depth_m.data()[p];
+    const Eigen::Vector3f& n = g.normal_world.data()[p];
+    const Eigen::Vector3f& v = g.vertex_world.data()[p];
+    const float window = params_.assoc_depth_rel * z + params_.assoc_depth_abs_m;
+    const float max_radius = params_.cover_radius_ratio * radius;
+    const int y0 = std::max(y - 1, 0) * s, y1 = std::min(y + 2, g.height()) * s;
+    const int x0 = std::max(x - 1, 0) * s, x1 = std::min(x + 2, g.width()) * s;
+    float best = std::numeric_limits<float>::max();
+    std::int32_t cover = -1;
+    for (int cy = y0; cy < y1; ++cy) {
+        const std::uint64_t* row = index_.data() + static_cast<std::size_t>(cy) * index_width_;
+        for (int cx = x0; cx < x1; ++cx) {
+            const std::uint64_t key = row[cx];
+            if (key == kEmpty) continue;
+            const float zs = std::bit_cast<float>(static_cast<std::uint32_t>(key >> 32));
+            if (std::abs(zs - z) >= window) continue;
+            const auto i = static_cast<std::size_t>(key & 0xffffffffu);
+            const float r = map.radii_m()[i];
+            if (r > max_radius) continue;
+            const Eigen::Vector3f& ns = map.normals()[i];
+            if (ns.dot(n) <= params_.assoc_normal_dot_min) continue;
+            const Eigen::Vector3f d = v - map.positions()[i];
+            const float along = d.dot(ns);
+            const float in_plane = d.squaredNorm() - along * along;
+            if (in_plane > r * r || in_plane >= best) continue;
+            best = in_plane;
+            cover = static_cast<std::int32_t>(i);
+        }
+    }
+    return cover;
+}
+
 FusionStats SurfelFusion::Process(const FrameGeometry& g, std::int32_t frame, SurfelMap* map,
                                   PixelSurfels* pixels) {
     SGF_ASSERT(params_.index_map_scale >= 1);
@@ -121,6 +157,7 @@ FusionStats SurfelFusion::Process(const FrameGeometry& g, std::int32_t frame, Su
     if (pixels->surfel.width() != w || pixels->surfel.height() != h) {
         pixels->surfel = Image<std::int32_t>(w, h);
         pixels->is_new = Image<std::uint8_t>(w, h);
+        pixels->covered = Image<std::uint8_t>(w, h);
     }
     const float f = 0.5f * static_cast<float>(g.intrinsics.fx + g.intrinsics.fy);
     for (int y = 0; y < h; ++y) {
@@ -128,6 +165,7 @@ FusionStats SurfelFusion::Process(const FrameGeometry& g, std::int32_t frame, Su
             const std::size_t p = static_cast<std::size_t>(y) * w + x;
             pixels->surfel.data()[p] = -1;
             pixels->is_new.data()[p] = 0;
+            pixels->covered.data()[p] = 0;
             if (!g.Usable(p)) continue;
             const float z = g.depth_m.data()[p];
             const Eigen::Vector3f& vc = g.vertex_camera.data()[p];
@@ -142,6 +180,15 @@ FusionStats SurfelFusion::Process(const FrameGeometry& g, std::int32_t frame, Su
                 pixels->surfel.data()[p] = match;
                 ++stats.associated_px;
                 continue;
+            }
+            if (params_.cover_radius_ratio > 0.0f) {
+                const std::int32_t cover = FindCover(g, *map, x, y, radius);
+                if (cover >= 0) {
+                    pixels->surfel.data()[p] = cover;
+                    pixels->covered.data()[p] = 1;
+                    ++stats.covered_px;
+                    continue;
+                }
             }
             Surfel s;
             s.position = g.vertex_world.data()[p];

@@ -27,6 +27,7 @@ struct SplitScene {
     SplitScene() {
         pixels.surfel = Image<std::int32_t>(kW, kH);
         pixels.is_new = Image<std::uint8_t>(kW, kH);
+        pixels.covered = Image<std::uint8_t>(kW, kH);
         old_label = map.NewSegment();
         for (int y = 0; y < kH; ++y) {
             for (int x = 0; x < kW; ++x) {
