@@ -203,7 +203,10 @@ public:
         if (args_.ui) return ui::RenderUiPicture(snap, state, args_.width, args_.height);
         const double vfov = 2.0 * std::atan(std::tan(0.5 * args_.hfov_deg * M_PI / 180.0) *
                                             args_.height / args_.width);
-        render::RenderView view = ui::DefaultOrbit(snap, vfov).View(args_.width, args_.height);
+        // The viewer's first view, framed on the whole map as drawn.
+        render::OrbitCamera orbit = ui::DefaultOrbit(snap, vfov);
+        orbit.Fit(snap.surfels.positions, static_cast<double>(args_.width) / args_.height);
+        render::RenderView view = orbit.View(args_.width, args_.height);
         if (args_.view == "camera") {
             OrientedPointCloud none;
             const Pose first = snap.trajectory.empty() ? Pose::Identity() : snap.trajectory.front();
@@ -294,7 +297,7 @@ std::shared_ptr<pipeline::SceneSnapshot> SavedSnapshot(const SnapshotArgs& args)
 }
 
 /// `snapshot RESULT_DIR`: draws what the run saved. Without --mode, semantic when the run has
-/// predictions, else segment; without --view, the orbit view when it saved no trajectory.
+/// predictions, else segment; without --view, the orbit view.
 int RunSavedSnapshot(SnapshotArgs args, std::chrono::steady_clock::time_point start) {
     if (args.every > 0 || args.frame >= 0) {
         throw UsageError("--every and --frame need a sequence, not a result folder");
@@ -305,13 +308,11 @@ int RunSavedSnapshot(SnapshotArgs args, std::chrono::steady_clock::time_point st
     }
     const auto snap = SavedSnapshot(args);
     if (!args.mode_given) args.mode = snap->model_id.empty() ? "segment" : "semantic";
-    if (snap->trajectory.empty()) {
-        if (args.view_given && args.view == "camera") {
-            throw UsageError("--view camera needs the run's trajectory, which " + args.path +
-                             "/graph.json does not have; use --view orbit");
-        }
-        args.view = "orbit";
+    if (snap->trajectory.empty() && args.view_given && args.view == "camera") {
+        throw UsageError("--view camera needs the run's trajectory, which " + args.path +
+                         "/graph.json does not have; use --view orbit");
     }
+    if (!args.view_given) args.view = "orbit";
     SnapshotPainter painter(args);
     io::WritePng(args.out, painter.Paint(*snap));
     const double seconds =
@@ -340,6 +341,9 @@ int RunSnapshot(SnapshotArgs args) {
     }
     auto source = io::OpenFrameSource(args.path, args.source);
     if (args.mode == "points") return RunPoints(args, *source);
+    // A picture of the map shows all of it, as the viewer first does; a batch keeps one view
+    // for all its pictures (the orbit is framed on each picture's map).
+    if (!args.view_given && args.every == 0) args.view = "orbit";
 
     std::optional<gnn::Model> model;
     if (!args.pipeline.no_gnn) model.emplace(LoadInferenceModel(args.model));
@@ -405,7 +409,9 @@ void RegisterSnapshotCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--width", args->width, "image width, pixels")->check(CLI::Range(16, 8192));
     cmd->add_option("--height", args->height, "image height, pixels")->check(CLI::Range(16, 8192));
     cmd->add_option("--view", args->view,
-                    "camera (behind the first frame) or orbit (the viewer's default view)")
+                    "camera (behind the first frame; the default of --mode points and of "
+                    "--every) or orbit (the viewer's first view: the whole map, from behind the "
+                    "first camera; the default of one picture of the map)")
         ->check(CLI::IsMember({"camera", "orbit"}));
     cmd->add_option("--pullback", args->pullback_m, "camera view: metres behind the first frame");
     cmd->add_flag("--back-faces", args->back_faces,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sgf::render {
 
@@ -36,6 +37,34 @@ void OrbitCamera::Frame(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
     target = 0.5 * (lo + hi);
     const double radius = std::max(0.5 * (hi - lo).norm(), 1e-3);
     distance_m = radius / std::sin(0.5 * vertical_fov_rad) * 1.05;
+}
+
+void OrbitCamera::Fit(const std::vector<Eigen::Vector3f>& points, double aspect, double margin) {
+    if (points.empty()) return;
+    // Camera axes (right, down, forward), which the target and the distance do not change.
+    const Eigen::Matrix3d axes = CameraToWorld().linear();
+    const Eigen::Vector3d right = axes.col(0), down = axes.col(1), forward = axes.col(2);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
+    Eigen::Vector3d hi = -lo;
+    for (const Eigen::Vector3f& p : points) {
+        const Eigen::Vector3d d = p.cast<double>() - target;
+        const Eigen::Vector3d c(d.dot(right), d.dot(down), d.dot(forward));
+        lo = lo.cwiseMin(c);
+        hi = hi.cwiseMax(c);
+    }
+    // Centred across the view; then the distance at which the widest point still fits.
+    const double cx = 0.5 * (lo.x() + hi.x()), cy = 0.5 * (lo.y() + hi.y());
+    target += cx * right + cy * down;
+    const double tan_v = std::tan(0.5 * vertical_fov_rad), tan_h = tan_v * aspect;
+    const double extent = std::max((hi - lo).norm(), 1e-3);
+    double d = 0.05 * extent - lo.z();  // every point in front of the eye
+    for (const Eigen::Vector3f& p : points) {
+        const Eigen::Vector3d v = p.cast<double>() - target;
+        const double z = v.dot(forward);
+        d = std::max({d, margin * std::abs(v.dot(right)) / tan_h - z,
+                      margin * std::abs(v.dot(down)) / tan_v - z});
+    }
+    distance_m = d;
 }
 
 Eigen::Vector3d OrbitCamera::Eye() const {

@@ -1,6 +1,8 @@
 #pragma once
 /// An orbit camera (turntable around a target), as in every point-cloud viewer.
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "engine/render/render_types.h"
@@ -25,6 +27,10 @@ public:
     void Zoom(double factor);
     /// Frames the axis-aligned box [lo, hi] so it fills the view.
     void Frame(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+    /// Keeps the direction of view and moves the target across it and the distance along it so
+    /// that every one of `points` lies inside a picture `aspect` (width / height) wide, with
+    /// `margin` (>= 1) to spare, as tightly as that allows. No change when `points` is empty.
+    void Fit(const std::vector<Eigen::Vector3f>& points, double aspect, double margin = 1.05);
     /// Eye position in world coordinates.
     Eigen::Vector3d Eye() const;
     /// Camera-to-world pose (OpenCV axes: +z towards the target, +y down the screen).

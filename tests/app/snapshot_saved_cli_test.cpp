@@ -69,9 +69,9 @@ TEST(SnapshotSavedCliTest, AResultFolderDrawsWhatTheSequenceSnapshotDraws) {
     EXPECT_NE(sgf::io::ReadTextFile((result / "scene.glb").string()).find("camera_trajectory"),
               std::string::npos);
 
-    // Without --mode a run with predictions is drawn by class, from behind the first camera as a
-    // snapshot of the sequence is; the two pictures are the same, pixel for pixel: the files hold
-    // the whole state that is drawn. Nothing is run: the run's 30 frames are as saved.
+    // Without --mode a run with predictions is drawn by class, from the orbit framed on the whole
+    // map as a snapshot of the sequence is; the two pictures are the same, pixel for pixel: the
+    // files hold the whole state that is drawn. Nothing is run: the run's 30 frames are as saved.
     for (const char* mode : {"semantic", "segment", "instance"}) {
         const fs::path live = dir / (std::string("live_") + mode + ".png");
         const fs::path from_files = dir / (std::string("files_") + mode + ".png");
@@ -93,6 +93,23 @@ TEST(SnapshotSavedCliTest, AResultFolderDrawsWhatTheSequenceSnapshotDraws) {
         EXPECT_GT(Covered(a), 0.1) << mode;
         EXPECT_EQ(MeanDiff(a, b), 0.0) << mode;
     }
+    // From behind the first camera (--view camera), the saved trajectory gives the same picture
+    // too; the orbit, the default, is another view.
+    for (const auto& [path, png] :
+         {std::pair{scene, dir / "live_camera.png"}, std::pair{result, dir / "files_camera.png"}}) {
+        const auto r = RunSgfusion("snapshot " + path.string() +
+                                   " --mode semantic --view camera --size 200x150 --no-overlays "
+                                   "--out " +
+                                   png.string());
+        ASSERT_EQ(r.status, 0) << r.out;
+    }
+    const sgf::ColorImage live_camera = sgf::io::ReadColorImage((dir / "live_camera.png").string());
+    EXPECT_GT(Covered(live_camera), 0.1);
+    EXPECT_EQ(MeanDiff(live_camera, sgf::io::ReadColorImage((dir / "files_camera.png").string())),
+              0.0);
+    EXPECT_GT(MeanDiff(live_camera, sgf::io::ReadColorImage((dir / "files_semantic.png").string())),
+              3.0);
+
     // --no-gnn leaves the predictions out: by segment.
     const auto plain =
         RunSgfusion("snapshot " + result.string() +
@@ -103,7 +120,8 @@ TEST(SnapshotSavedCliTest, AResultFolderDrawsWhatTheSequenceSnapshotDraws) {
                        sgf::io::ReadColorImage((dir / "plain.png").string())),
               0.0);
 
-    // A graph.json without the trajectory (older runs, other tools) is drawn from the orbit view.
+    // A graph.json without the trajectory (older runs, other tools) is drawn from an orbit that
+    // does not know where the first camera was: another view.
     j.erase("trajectory");
     std::ofstream(graph) << j.dump();
     const fs::path orbit_png = dir / "orbit.png";
