@@ -51,11 +51,13 @@ render::RenderView ViewFor(const ViewerState& state, const pipeline::SceneSnapsh
     return view;
 }
 
-void ObserveSnapshot(ViewerState& state, const pipeline::SceneSnapshot& snap) {
+void ObserveSnapshot(ViewerState& state, const pipeline::SceneSnapshot& snap, double view_aspect) {
     if (!state.camera_ready && snap.surfels.size() > 0) {
         const double fov = state.camera.vertical_fov_rad;
         state.camera = DefaultOrbit(snap, fov);
-        state.camera_ready = true;
+        // The first framing leaves room for the map to grow; a reset shows all of it.
+        if (state.camera_framed) state.camera.Fit(snap.surfels.positions, view_aspect);
+        state.camera_ready = state.camera_framed = true;
     }
     if (snap.predicted_frame >= 0 && snap.predicted_frame != state.history_frame) {
         state.history_frame = snap.predicted_frame;
@@ -241,7 +243,9 @@ void ViewerFrame::Draw(const pipeline::SceneSnapshot& snap, ViewerState& state,
     ImGui::SetCurrentContext(r.imgui);
     r.width = width;
     r.height = height;
-    ObserveSnapshot(state, snap);
+    const ViewerLayout layout = ComputeLayout(width, height);
+    ObserveSnapshot(state, snap,
+                    layout.view_h > 0 ? static_cast<double>(layout.view_w) / layout.view_h : 1.0);
     ImGui_ImplOpenGL3_NewFrame();
     ImGuiIO& io = ImGui::GetIO();
     if (r.platform) {
@@ -251,7 +255,6 @@ void ViewerFrame::Draw(const pipeline::SceneSnapshot& snap, ViewerState& state,
         io.DeltaTime = delta_time_s;
     }
     ImGui::NewFrame();
-    const ViewerLayout layout = ComputeLayout(width, height);
     r.HandleViewInput(state, snap, layout);
     if (r.platform) HandleKeys(state, commands);
     const render::RenderView view = ViewFor(state, snap, layout.view_w, layout.view_h);

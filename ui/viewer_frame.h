@@ -44,6 +44,7 @@ struct ViewerState {
     std::optional<std::pair<SegmentId, SegmentId>> selected_edge;
     render::OrbitCamera camera;
     bool camera_ready = false;   ///< false: frame the scene on the next snapshot with surfels
+    bool camera_framed = false;  ///< framed once: a reset frames the whole map tightly
     bool follow_camera = false;  ///< view from just behind the sequence's camera
     bool playing = false;
     float speed_fps = 30.0f;  ///< playback speed, 0: as fast as possible
@@ -81,8 +82,9 @@ ViewerLayout ComputeLayout(int width, int height);
 render::RenderView ViewFor(const ViewerState& state, const pipeline::SceneSnapshot& snap, int width,
                            int height);
 /// Records the snapshot's edge predictions in the state's history (once per prediction), frames
-/// the camera on the first snapshot with surfels and drops a selection that no longer exists.
-void ObserveSnapshot(ViewerState& state, const pipeline::SceneSnapshot& snap);
+/// the camera on the first snapshot with surfels (after a reset, tightly on the whole map for a
+/// 3D view `view_aspect` = width / height) and drops a selection that no longer exists.
+void ObserveSnapshot(ViewerState& state, const pipeline::SceneSnapshot& snap, double view_aspect);
 
 /// GL and ImGui resources of the viewer on one context (current on the calling thread).
 class ViewerFrame {

@@ -145,6 +145,30 @@ TEST_F(ViewerGoldenTest, WhileMovingTheViewDropsToItsBudgetAndExportsInFull) {
     EXPECT_LT(MeanDiff(moving_export, rest_export), 0.5);
 }
 
+// The first framing is the default orbit; a reset keeps its direction and frames the whole map
+// tightly: every surfel inside the 3D view, and the view closer than the first.
+TEST_F(ViewerGoldenTest, AResetFramesTheWholeMap) {
+    ViewerState state;
+    ObserveSnapshot(state, *snap_, 1.6);
+    const render::OrbitCamera first = DefaultOrbit(*snap_, state.camera.vertical_fov_rad);
+    EXPECT_EQ(state.camera.distance_m, first.distance_m);
+    state.camera.Orbit(0.4, 0.0);
+    state.camera_ready = false;  // "Reset view"
+    ObserveSnapshot(state, *snap_, 1.6);
+    const Eigen::Vector3d dir = (first.Eye() - first.target).normalized();
+    EXPECT_LT(((state.camera.Eye() - state.camera.target).normalized() - dir).norm(), 1e-9);
+    EXPECT_LT(state.camera.distance_m, first.distance_m);
+    const render::RenderView view = state.camera.View(320, 200);
+    const Pose world_to_camera = view.T_camera_to_world.inverse();
+    for (const Eigen::Vector3f& p : snap_->surfels.positions) {
+        const Eigen::Vector3d c = world_to_camera * p.cast<double>();
+        ASSERT_GT(c.z(), 0.0);
+        const double u = view.intrinsics.fx * c.x() / c.z() + view.intrinsics.cx;
+        const double v = view.intrinsics.fy * c.y() / c.z() + view.intrinsics.cy;
+        ASSERT_TRUE(u >= 0.0 && u < 320.0 && v >= 0.0 && v < 200.0) << u << " " << v;
+    }
+}
+
 TEST_F(ViewerGoldenTest, TheWholeWindowMatchesItsGolden) {
     ViewerState state;
     state.view.mode = ColorMode::kSemantic;
