@@ -160,35 +160,44 @@ FusionStats SurfelFusion::Process(const FrameGeometry& g, std::int32_t frame, Su
         pixels->covered = Image<std::uint8_t>(w, h);
     }
     const float f = 0.5f * static_cast<float>(g.intrinsics.fx + g.intrinsics.fy);
+    const auto new_radius = [&](std::size_t p) {
+        const Eigen::Vector3f& vc = g.vertex_camera.data()[p];
+        const float cos_view =
+            std::max(std::abs(g.normal_camera.data()[p].dot(vc)) / vc.norm(), 0.3f);
+        return params_.radius_scale * g.depth_m.data()[p] / f / cos_view;
+    };
+    // Matches and covers are decided on the map as splatted, before any pixel fuses into it, so
+    // they do not depend on the order of the pixels. (A surfel lies in one pixel's cells, so a
+    // match never sees another pixel's fusion anyway; a cover looks into the neighbours' cells.)
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             const std::size_t p = static_cast<std::size_t>(y) * w + x;
-            pixels->surfel.data()[p] = -1;
             pixels->is_new.data()[p] = 0;
             pixels->covered.data()[p] = 0;
+            std::int32_t match = g.Usable(p) ? FindMatch(g, *map, x, y) : -1;
+            if (match < 0 && params_.cover_radius_ratio > 0.0f && g.Usable(p)) {
+                match = FindCover(g, *map, x, y, new_radius(p));
+                pixels->covered.data()[p] = match >= 0 ? 1 : 0;
+            }
+            pixels->surfel.data()[p] = match;
+        }
+    }
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const std::size_t p = static_cast<std::size_t>(y) * w + x;
             if (!g.Usable(p)) continue;
-            const float z = g.depth_m.data()[p];
-            const Eigen::Vector3f& vc = g.vertex_camera.data()[p];
-            const float cos_view =
-                std::max(std::abs(g.normal_camera.data()[p].dot(vc)) / vc.norm(), 0.3f);
-            const float radius = params_.radius_scale * z / f / cos_view;
-            const std::int32_t match = FindMatch(g, *map, x, y);
+            if (pixels->covered.data()[p]) {
+                ++stats.covered_px;
+                continue;
+            }
+            const float radius = new_radius(p);
+            const std::int32_t match = pixels->surfel.data()[p];
             if (match >= 0) {
                 map->Fuse(static_cast<std::size_t>(match), g.vertex_world.data()[p],
                           g.normal_world.data()[p], g.color.data()[p], radius, 1.0f, frame,
                           params_.confidence_max, params_.stable_confidence);
-                pixels->surfel.data()[p] = match;
                 ++stats.associated_px;
                 continue;
-            }
-            if (params_.cover_radius_ratio > 0.0f) {
-                const std::int32_t cover = FindCover(g, *map, x, y, radius);
-                if (cover >= 0) {
-                    pixels->surfel.data()[p] = cover;
-                    pixels->covered.data()[p] = 1;
-                    ++stats.covered_px;
-                    continue;
-                }
             }
             Surfel s;
             s.position = g.vertex_world.data()[p];

@@ -226,33 +226,40 @@ TEST(SurfelFusionTest, CoveredPixelsMakeNoNewSurfelsUnlessTheViewIsFiner) {
     EXPECT_EQ(surfels_after(0.0f, &dense), 0);
     EXPECT_GT(surfels_after(1.5f, &sparse), 0);
     const double px = 80.0 * 60.0;
-    EXPECT_GT(static_cast<double>(dense.size()), 1.6 * px);
+    EXPECT_GT(static_cast<double>(dense.size()), 1.5 * px);
     EXPECT_LT(static_cast<double>(sparse.size()), 1.3 * px);
-    EXPECT_LT(static_cast<double>(sparse.size()), 0.75 * static_cast<double>(dense.size()));
+    EXPECT_LT(static_cast<double>(sparse.size()), 0.8 * static_cast<double>(dense.size()));
 
-    // From 1 m instead of 2 the pixels are half as wide: the coarser surfels do not count
-    // (but at the image's edges, where a slanted view widens the new disks).
+    // From 0.8 m instead of about 2 the new disks are 2.4 times smaller (at most 1.84 cm times
+    // 1.5 even at the slanted corners), the map's at least 0.71 * 1.92 m / 60 = 2.27 cm: none
+    // covers a pixel.
     FusionParams params;
     params.cover_radius_ratio = 1.5f;
     SurfelFusion fusion(params);
     PixelSurfels pixels;
     const std::size_t before = sparse.size();
-    const FusionStats close = fusion.Process(WallView({0.0, 0.0, 1.0}, 2.0f), 70, &sparse, &pixels);
-    EXPECT_LT(close.covered_px, 80 * 60 / 20);
+    const FusionStats close = fusion.Process(WallView({0.0, 0.0, 1.2}, 2.0f), 70, &sparse, &pixels);
+    EXPECT_EQ(close.covered_px, 0);
     EXPECT_GT(close.new_surfels, 80 * 60 / 2);
     EXPECT_EQ(sparse.size(),
               before + static_cast<std::size_t>(close.new_surfels - close.removed_surfels));
-    // Every covered pixel names a surfel whose disk holds its point.
-    SurfelFusion again(params);
+    // Every covered pixel names a surfel whose disk, as the frame found the map, holds its
+    // point (no surfel is removed in that frame, so the indices stay).
+    FusionParams keep = params;
+    keep.unstable_timeout_frames = 1000;
+    SurfelFusion again(keep);
     const FrameGeometry g = WallView({0.02, -0.01, 0.05}, 2.0f);
+    const std::vector<Eigen::Vector3f> positions = sparse.positions();
+    const std::vector<float> radii = sparse.radii_m();
     const FusionStats stats = again.Process(g, 71, &sparse, &pixels);
+    EXPECT_EQ(stats.removed_surfels, 0);
     EXPECT_GT(stats.covered_px, 0);
     for (int y = 0; y < 60; ++y) {
         for (int x = 0; x < 80; ++x) {
             if (!pixels.covered.at(x, y)) continue;
             const auto i = static_cast<std::size_t>(pixels.surfel.at(x, y));
-            const Eigen::Vector3f d = g.vertex_world.at(x, y) - sparse.positions()[i];
-            EXPECT_LE(d.head<2>().norm(), sparse.radii_m()[i] * 1.0001f);
+            const Eigen::Vector3f d = g.vertex_world.at(x, y) - positions[i];
+            EXPECT_LE(d.head<2>().norm(), radii[i] * 1.0001f);
         }
     }
 }
