@@ -201,16 +201,18 @@ public:
             }
         }
         if (args_.ui) return ui::RenderUiPicture(snap, state, args_.width, args_.height);
-        const double vfov = 2.0 * std::atan(std::tan(0.5 * args_.hfov_deg * M_PI / 180.0) *
-                                            args_.height / args_.width);
-        // The viewer's first view, framed on the whole map as drawn.
-        render::OrbitCamera orbit = ui::DefaultOrbit(snap, vfov);
-        orbit.Fit(snap.surfels.positions, static_cast<double>(args_.width) / args_.height);
-        render::RenderView view = orbit.View(args_.width, args_.height);
+        render::RenderView view;
         if (args_.view == "camera") {
             OrientedPointCloud none;
             const Pose first = snap.trajectory.empty() ? Pose::Identity() : snap.trajectory.front();
             view = MakeView(args_, first, none);
+        } else {
+            // The viewer's first view, framed on the whole map as drawn.
+            const double vfov = 2.0 * std::atan(std::tan(0.5 * args_.hfov_deg * M_PI / 180.0) *
+                                                args_.height / args_.width);
+            render::OrbitCamera orbit = ui::DefaultOrbit(snap, vfov);
+            orbit.Fit(snap.surfels.positions, static_cast<double>(args_.width) / args_.height);
+            view = orbit.View(args_.width, args_.height);
         }
         ui::DrawSceneView(*renderer_, view, snap, state.view);
         return renderer_->ReadColor();

@@ -174,8 +174,10 @@ FusionStats SurfelFusion::Process(const FrameGeometry& g, std::int32_t frame, Su
             const std::size_t p = static_cast<std::size_t>(y) * w + x;
             pixels->is_new.data()[p] = 0;
             pixels->covered.data()[p] = 0;
-            std::int32_t match = g.Usable(p) ? FindMatch(g, *map, x, y) : -1;
-            if (match < 0 && params_.cover_radius_ratio > 0.0f && g.Usable(p)) {
+            pixels->surfel.data()[p] = -1;
+            if (!g.Usable(p)) continue;
+            std::int32_t match = FindMatch(g, *map, x, y);
+            if (match < 0 && params_.cover_radius_ratio > 0.0f) {
                 match = FindCover(g, *map, x, y, new_radius(p));
                 pixels->covered.data()[p] = match >= 0 ? 1 : 0;
             }
