@@ -51,6 +51,7 @@ struct SynthArgs {
     int per_scene = 3;
     int max_scenes = 4;
     int walk_candidates = 1;
+    int walk_focus = 4;
 };
 
 int RunStats(const SynthArgs& args) {
@@ -74,6 +75,7 @@ synth::CaptureParams MakeParams(const SynthArgs& args) {
     params.height = args.height;
     params.trajectory.frames = args.frames;
     params.walk_candidates = args.walk_candidates;
+    params.walk_focus_candidates = args.walk_focus;
     if (!args.sensor_file.empty()) {
         params.sensor =
             synth::SensorParamsFromJson(io::ReadTextFile(args.sensor_file), args.sensor_file);
@@ -209,6 +211,10 @@ void RegisterSynthCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--walk-candidates", args->walk_candidates,
                     "walks planned per scene; the one that covers its objects best is written")
         ->check(CLI::Range(1, 64));
+    cmd->add_option("--walk-focus", args->walk_focus,
+                    "with --walk-candidates > 1, walks focused on the objects the best one leaves "
+                    "below 0.6 coverage, at most (default 4)")
+        ->check(CLI::Range(0, 16));
     cmd->add_option("--sensor", args->sensor_file,
                     "sensor model parameters as JSON (keys as in scene.json's sensor_params, "
                     "docs/DATASET.md; missing keys keep their defaults)");

@@ -288,6 +288,16 @@ std::vector<ObjectCoverage> CoverageCounter::Report() const {
     return out;
 }
 
+std::vector<SurfaceSample> CoverageCounter::Unobserved(std::uint32_t object_index) const {
+    std::vector<SurfaceSample> out;
+    for (std::size_t i = 0; i < samples_.size(); ++i) {
+        if (samples_[i].object_index == object_index && reachable_[i] && !observed_[i]) {
+            out.push_back(samples_[i]);
+        }
+    }
+    return out;
+}
+
 double MeanCoverage(const std::vector<ObjectCoverage>& coverage) {
     if (coverage.empty()) return 0.0;
     double sum = 0.0;

@@ -88,6 +88,9 @@ public:
                   const DepthImage& depth_m, const IdImage& ids, float max_range_m);
     /// One entry per scene object, in scene order.
     std::vector<ObjectCoverage> Report() const;
+    /// The samples of object `object_index` on its visible surface that no frame has observed
+    /// yet (what a walk focused on the object should look at).
+    std::vector<SurfaceSample> Unobserved(std::uint32_t object_index) const;
 
 private:
     const Scene& scene_;

@@ -6,12 +6,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "engine/core/error.h"
 #include "engine/io/image_io.h"
+#include "engine/render/orbit_camera.h"
 #include "engine/synth/generate.h"
 #include "engine/synth/gt_files.h"
 #include "engine/synth/jpeg_encoder.h"
+#include "engine/synth/path_planner.h"
 #include "engine/synth/random.h"
 
 namespace sgf::synth {
@@ -70,16 +73,21 @@ render::RenderView FrameView(const CameraIntrinsics& k, const Pose& pose) {
 
 struct WalkScore {
     int poor = 0;       // objects below kPoorCoverage
+    int at_risk = 0;    // objects below CaptureParams::walk_score_coverage
     double mean = 0.0;  // mean object coverage
     bool BetterThan(const WalkScore& o) const {
-        return poor < o.poor || (poor == o.poor && mean > o.mean);
+        if (poor != o.poor) return poor < o.poor;
+        if (at_risk != o.at_risk) return at_risk < o.at_risk;
+        return mean > o.mean;
     }
 };
 
-// Coverage of `poses` from every `stride`-th frame, counted on a copy of `coverage`.
+// Coverage of `poses` from every `stride`-th frame, counted on a copy of `coverage`, which
+// `scored` (when given) receives. Objects below `at_risk_below` (at least kPoorCoverage) are
+// at risk: the scored frames, fewer and smaller, may see them better than the written ones.
 WalkScore ScoreWalk(const std::vector<Pose>& poses, int stride, const CameraIntrinsics& k,
                     const render::Mesh& mesh, render::Renderer& renderer, CoverageCounter coverage,
-                    float range) {
+                    float range, double at_risk_below, std::optional<CoverageCounter>* scored) {
     for (std::size_t f = 0; f < poses.size(); f += static_cast<std::size_t>(stride)) {
         renderer.BeginFrame(FrameView(k, poses[f]), kBackground);
         renderer.Draw(mesh, {.shaded = false});
@@ -88,8 +96,71 @@ WalkScore ScoreWalk(const std::vector<Pose>& poses, int stride, const CameraIntr
     const std::vector<ObjectCoverage> report = coverage.Report();
     WalkScore score;
     score.mean = MeanCoverage(report);
-    for (const ObjectCoverage& c : report) score.poor += c.Fraction() < kPoorCoverage ? 1 : 0;
+    for (const ObjectCoverage& c : report) {
+        score.poor += c.Fraction() < kPoorCoverage ? 1 : 0;
+        score.at_risk += c.Fraction() < at_risk_below ? 1 : 0;
+    }
+    if (scored != nullptr) scored->emplace(std::move(coverage));
     return score;
+}
+
+// What a focused walk looks at: the objects of `focus_ids` (Scene::objects indices: those
+// some best walk so far left below `at_risk_below`; this call adds those `scored` leaves below),
+// least covered by `scored` first, at most kMaxFocusObjects, with the samples `scored` has not
+// observed; `ids` gets their ids. For each, the walk passes the place, among FocusPlaces' best
+// few, whose view of the object's targets (rendered with `k` from the walk's mid height) shows
+// most of them.
+WalkFocus FocusOnPoorObjects(const Scene& scene, const TrajectoryParams& trajectory,
+                             const CoverageCounter& scored, const CameraIntrinsics& k,
+                             const render::Mesh& mesh, render::Renderer& renderer, float range,
+                             double at_risk_below, std::vector<std::size_t>* focus_ids,
+                             std::vector<std::uint32_t>* ids) {
+    constexpr int kPlacesTried = 16;
+    const std::vector<ObjectCoverage> report = scored.Report();
+    for (std::size_t i = 0; i < report.size(); ++i) {
+        if (report[i].Fraction() < at_risk_below &&
+            std::find(focus_ids->begin(), focus_ids->end(), i) == focus_ids->end()) {
+            focus_ids->push_back(i);
+        }
+    }
+    std::vector<std::size_t> poor = *focus_ids;
+    std::stable_sort(poor.begin(), poor.end(), [&](std::size_t a, std::size_t b) {
+        return report[a].Fraction() < report[b].Fraction();
+    });
+    if (poor.size() > static_cast<std::size_t>(kMaxFocusObjects)) poor.resize(kMaxFocusObjects);
+    const double eye_height = 0.5 * (trajectory.min_height_m + trajectory.max_height_m);
+    // Places a walk can pass: the passages' margin (PlanWalk), the clearance plus three
+    // standard deviations of the shake.
+    const float clearance = trajectory.clearance_m + 3.0f * trajectory.shake_translation_m;
+    WalkFocus focus;
+    ids->clear();
+    for (std::size_t i : poor) {
+        std::vector<SurfaceSample> targets = scored.Unobserved(static_cast<std::uint32_t>(i));
+        if (targets.empty()) continue;
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+        for (const SurfaceSample& t : targets) centre += t.position.cast<double>();
+        centre /= static_cast<double>(targets.size());
+        int best_gain = 0;
+        Eigen::Vector2d best_place = Eigen::Vector2d::Zero();
+        for (const Eigen::Vector2d& place :
+             FocusPlaces(scene, targets, clearance, eye_height, kPlacesTried)) {
+            const Eigen::Vector3d eye(place.x(), place.y(), eye_height);
+            const Pose pose = render::LookAt(eye, centre, Eigen::Vector3d::UnitZ());
+            renderer.BeginFrame(FrameView(k, pose), kBackground);
+            renderer.Draw(mesh, {.shaded = false});
+            CoverageCounter probe = scored;
+            probe.AddFrame(k, pose, renderer.ReadDepth(), renderer.ReadIds(), range);
+            const int gain = probe.Report()[i].observed - report[i].observed;
+            if (gain > best_gain) {
+                best_gain = gain;
+                best_place = place;
+            }
+        }
+        if (best_gain > 0) focus.places.push_back(best_place);
+        focus.targets.push_back(std::move(targets));
+        ids->push_back(scene.objects[i].id);
+    }
+    return focus;
 }
 
 // The frame loop: render, measure, write. Plans the walk (CaptureParams::walk_candidates) and
@@ -114,7 +185,9 @@ void WriteFrames(const Scene& scene, const CaptureParams& params, const SceneIde
 
     const Rng walk_rng = Rng(identity.scene_seed).Fork(11);
     std::vector<Pose>& poses = result->poses;
-    poses = GenerateTrajectory(scene, params.trajectory, Rng(walk_rng).NextU64());
+    std::uint64_t best_seed = Rng(walk_rng).NextU64();
+    poses = GenerateTrajectory(scene, params.trajectory, best_seed);
+    result->chosen_picker_occlusion = params.trajectory.picker_occlusion;
     const auto choice_start = std::chrono::steady_clock::now();
     if (params.walk_candidates > 1) {
         const int stride = WalkScoreStride(params);
@@ -122,22 +195,47 @@ void WriteFrames(const Scene& scene, const CaptureParams& params, const SceneIde
         const CameraIntrinsics score_k = KinectIntrinsics(
             score_w, std::max(1, static_cast<int>(std::lround(static_cast<double>(params.height) *
                                                               score_w / params.width))));
-        WalkScore best =
-            ScoreWalk(poses, stride, score_k, mesh, renderer, coverage, coverage_range);
+        std::optional<CoverageCounter> best_scored;
+        const double at_risk_below = std::max(kPoorCoverage, params.walk_score_coverage);
+        WalkScore best = ScoreWalk(poses, stride, score_k, mesh, renderer, coverage, coverage_range,
+                                   at_risk_below, &best_scored);
+        auto consider = [&](std::vector<Pose> candidate, int index, std::uint64_t seed,
+                            bool occlusion, const std::vector<std::uint32_t>& focus_ids) {
+            std::optional<CoverageCounter> scored;
+            const WalkScore score = ScoreWalk(candidate, stride, score_k, mesh, renderer, coverage,
+                                              coverage_range, at_risk_below, &scored);
+            if (!score.BetterThan(best)) return;
+            best = score;
+            best_scored.reset();
+            best_scored.emplace(std::move(*scored));
+            best_seed = seed;
+            poses = std::move(candidate);
+            result->chosen_walk = index;
+            result->chosen_picker_occlusion = occlusion;
+            result->chosen_focus = focus_ids;
+        };
         for (int c = 1; c < params.walk_candidates; ++c) {
             // Every other candidate looks with a picker that knows what furniture hides:
             // better for some rooms, worse for others (docs/DATASET.md, "Choice of walk").
             TrajectoryParams variant = params.trajectory;
             variant.picker_occlusion = WalkUsesOcclusionPicker(params, c);
-            std::vector<Pose> candidate = GenerateTrajectory(
-                scene, variant, Rng(walk_rng.Fork(static_cast<std::uint64_t>(c))).NextU64());
-            const WalkScore score =
-                ScoreWalk(candidate, stride, score_k, mesh, renderer, coverage, coverage_range);
-            if (score.BetterThan(best)) {
-                best = score;
-                poses = std::move(candidate);
-                result->chosen_walk = c;
-            }
+            const std::uint64_t seed = Rng(walk_rng.Fork(static_cast<std::uint64_t>(c))).NextU64();
+            consider(GenerateTrajectory(scene, variant, seed), c, seed, variant.picker_occlusion,
+                     {});
+        }
+        // Then walks focused on what the best one so far leaves below walk_score_coverage, and
+        // on what the best ones before it left below, so that a focused walk keeps them.
+        std::vector<std::size_t> focus_ids;
+        for (int f = 0; f < params.walk_focus_candidates && best.at_risk > 0; ++f) {
+            std::vector<std::uint32_t> ids;
+            const WalkFocus focus =
+                FocusOnPoorObjects(scene, params.trajectory, *best_scored, score_k, mesh, renderer,
+                                   coverage_range, at_risk_below, &focus_ids, &ids);
+            TrajectoryParams variant = params.trajectory;
+            variant.picker_occlusion = result->chosen_picker_occlusion != (f % 2 == 1);
+            ++result->focus_walks;
+            consider(GenerateTrajectory(scene, variant, best_seed, &focus),
+                     params.walk_candidates + f, best_seed, variant.picker_occlusion, ids);
         }
     }
     result->choice_seconds =
@@ -280,8 +378,7 @@ SceneWriteResult WriteSceneFolder(const Scene& scene, const CaptureParams& param
             result.reach_seconds - result.choice_seconds;
     }
     io::WriteFileAtomic((tmp / "scene.json").string(),
-                        SceneJson(scene, params, identity, k, result.frames, result.walk_length_m,
-                                  result.coverage, result.chosen_walk));
+                        SceneJson(scene, params, identity, k, result));
     fs::rename(tmp, final_path, ec);
     if (ec) throw OutputError(final_path.string(), "cannot rename finished scene: " + ec.message());
     return result;

@@ -40,9 +40,20 @@ struct CaptureParams {
     CoverageParams coverage;                      ///< camera heights are taken from `trajectory`
     RoomOrder room_order = RoomOrder::kBalanced;  ///< see DatasetSceneParams
     /// Walks planned per scene (seeds differ); each is scored by rendering every
-    /// walk_score_stride-th frame and the one leaving the fewest objects below kPoorCoverage
-    /// (then the highest mean coverage) is written. 1 = the first walk, unscored, >= 1
+    /// walk_score_stride-th frame and the one leaving the fewest objects below kPoorCoverage,
+    /// then the fewest below walk_score_coverage, then the highest mean coverage, is written.
+    /// 1 = the first walk, unscored, >= 1
     int walk_candidates = 1;
+    /// With walk_candidates > 1, up to this many more walks, each focused (WalkFocus) on the
+    /// objects the best walk so far leaves at risk (below walk_score_coverage) and those earlier
+    /// best walks left at risk (at most kMaxFocusObjects, least covered first): planned with
+    /// the best walk's seed, the first with its picker, the next with the other, and so on;
+    /// none once the best leaves none at risk. >= 0
+    int walk_focus_candidates = 4;
+    /// Objects below this coverage in a scored walk are at risk of staying below kPoorCoverage
+    /// in the written one: the scored frames (fewer, smaller) see some objects better. At
+    /// least kPoorCoverage.
+    double walk_score_coverage = 0.6;
     int walk_score_stride = 3;   ///< frames, >= 1
     int walk_score_width = 160;  ///< scoring image width (height by the aspect), at most the
                                  ///< capture width; 0 = the capture size
@@ -65,7 +76,12 @@ struct SceneWriteResult {
     double reach_seconds = 0.0;            ///< wall time of the coverage's reachable-view pass, s
     double choice_seconds = 0.0;           ///< wall time of planning and scoring the walks, s
     int chosen_walk = 0;                   ///< index of the written walk among the candidates
-    double walk_length_m = 0.0;            ///< WalkLength(poses), as in scene.json
+    /// Of the written walk: whether its view picker knew what furniture hides, and the ids of
+    /// the objects it was focused on (empty unless it is a focused candidate).
+    bool chosen_picker_occlusion = false;
+    std::vector<std::uint32_t> chosen_focus;
+    int focus_walks = 0;         ///< focused candidates planned and scored
+    double walk_length_m = 0.0;  ///< WalkLength(poses), as in scene.json
 };
 
 /// The width walks are scored at (CaptureParams::walk_score_width, at most the capture width).
@@ -81,6 +97,9 @@ inline int WalkScoreStride(const CaptureParams& params) {
 inline bool WalkUsesOcclusionPicker(const CaptureParams& params, int index) {
     return params.trajectory.picker_occlusion != (index % 2 == 1);
 }
+
+/// Objects a focused walk candidate targets, at most.
+inline constexpr int kMaxFocusObjects = 4;
 
 /// Called after each written frame with (frames done, frames total).
 using FrameProgress = std::function<void(int, int)>;

@@ -182,9 +182,11 @@ std::string RelationshipsJson(const Scene& scene, const std::string& scan) {
 }
 
 std::string SceneJson(const Scene& scene, const CaptureParams& params,
-                      const SceneIdentity& identity, const CameraIntrinsics& k, int frames,
-                      double walk_length_m, const std::vector<ObjectCoverage>& coverage,
-                      int chosen_walk) {
+                      const SceneIdentity& identity, const CameraIntrinsics& k,
+                      const SceneWriteResult& result) {
+    const int frames = result.frames;
+    const double walk_length_m = result.walk_length_m;
+    const std::vector<ObjectCoverage>& coverage = result.coverage;
     json polygon = json::array();
     for (const Eigen::Vector2f& p : scene.floor_polygon)
         polygon.push_back({Num(p.x()), Num(p.y())});
@@ -225,12 +227,15 @@ std::string SceneJson(const Scene& scene, const CaptureParams& params,
         {"coverage", CoverageJson(coverage, params.coverage)},
     };
     if (params.walk_candidates > 1) {  // absent otherwise, so single walks keep their bytes
-        j["walk_choice"] = {
-            {"candidates", params.walk_candidates},
-            {"score_stride_frames", WalkScoreStride(params)},
-            {"score_width", WalkScoreWidth(params)},
-            {"chosen", chosen_walk},
-            {"chosen_picker_occlusion", WalkUsesOcclusionPicker(params, chosen_walk)}};
+        j["walk_choice"] = {{"candidates", params.walk_candidates},
+                            {"score_stride_frames", WalkScoreStride(params)},
+                            {"score_width", WalkScoreWidth(params)},
+                            {"score_coverage", Num(params.walk_score_coverage)},
+                            {"focus_candidates", params.walk_focus_candidates},
+                            {"focus_walks", result.focus_walks},
+                            {"chosen", result.chosen_walk},
+                            {"chosen_picker_occlusion", result.chosen_picker_occlusion},
+                            {"chosen_focus_objects", result.chosen_focus}};
     }
     return j.dump(2) + "\n";
 }

@@ -23,10 +23,10 @@ std::string RelationshipsJson(const Scene& scene, const std::string& scan);
 
 /// scene.json: generator version, seeds, room, every parameter, intrinsics, frame count and the
 /// coverage per object. Contains no timings, so reruns are byte-identical.
+/// `result` gives the frame count, the walk's length, the coverage and the choice of walk.
 std::string SceneJson(const Scene& scene, const CaptureParams& params,
-                      const SceneIdentity& identity, const CameraIntrinsics& intrinsics, int frames,
-                      double walk_length_m, const std::vector<ObjectCoverage>& coverage,
-                      int chosen_walk = 0);
+                      const SceneIdentity& identity, const CameraIntrinsics& intrinsics,
+                      const SceneWriteResult& result);
 
 /// Sensor parameters from a JSON object with the keys of scene.json's `sensor_params`
 /// (docs/DATASET.md); keys it lacks keep their defaults. Throws InputError naming `source`

@@ -9,6 +9,7 @@
 #include <queue>
 
 #include "engine/io/label_set.h"
+#include "engine/synth/view_picker.h"
 
 namespace sgf::synth {
 namespace {
@@ -182,10 +183,18 @@ ShortestPaths Dijkstra(const Grid& g, int source) {
 // so far. (Up to generator version 6 the roomiest-scoring cell of all was taken and the spread
 // stopped when it lay nearer than the spacing, although cells farther away were left: in
 // furnished rooms, whose far cells are narrow aisles, walks of about a metre in 30 s.)
-std::vector<int> SpreadWaypoints(const Grid& g, const ShortestPaths& from_start, int start) {
-    std::vector<int> chosen = {start};
+// `first` (the start, then any fixed waypoints) begins the list.
+std::vector<int> SpreadWaypoints(const Grid& g, const ShortestPaths& from_start,
+                                 const std::vector<int>& first) {
+    std::vector<int> chosen = first;
     std::vector<float> nearest(g.Size(), kInf);
-    for (int k = 1; k < kMaxWaypoints; ++k) {
+    for (std::size_t f = 0; f + 1 < first.size(); ++f) {
+        for (int i = 0; i < g.Size(); ++i) {
+            nearest[i] =
+                std::min(nearest[i], static_cast<float>((g.Center(i) - g.Center(first[f])).norm()));
+        }
+    }
+    for (int k = static_cast<int>(first.size()); k < kMaxWaypoints; ++k) {
         const Eigen::Vector2d last = g.Center(chosen.back());
         int best = -1;
         double best_score = -1.0;
@@ -298,6 +307,61 @@ std::vector<Eigen::Vector2d> ControlPoints(const Grid& g, const std::vector<int>
 
 }  // namespace
 
+std::vector<Eigen::Vector2d> FocusPlaces(const Scene& scene,
+                                         const std::vector<SurfaceSample>& targets,
+                                         float clearance_m, double eye_height_m, int count) {
+    if (targets.empty() || count <= 0) return {};
+    // At most 48 targets, evenly over the list, and only the boxes near them.
+    std::vector<SurfaceSample> t;
+    const std::size_t step = (targets.size() + 47) / 48;
+    for (std::size_t i = 0; i < targets.size(); i += step) t.push_back(targets[i]);
+    Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+    for (const SurfaceSample& s : t) centre += s.position;
+    centre /= static_cast<float>(t.size());
+    constexpr float kNear = 0.5f, kFar = 3.5f, kStep = 0.2f;
+    const Eigen::AlignedBox3f region(centre - Eigen::Vector3f(kFar + 0.5f, kFar + 0.5f, 10.0f),
+                                     centre + Eigen::Vector3f(kFar + 0.5f, kFar + 0.5f, 10.0f));
+    std::vector<Eigen::AlignedBox3f> near;
+    for (const Eigen::AlignedBox3f& b : ClosedPrimitiveBoxes(scene)) {
+        if (b.intersects(region)) near.push_back(b);
+    }
+    struct Place {
+        Eigen::Vector2d at;
+        int seen;
+        double off;
+    };
+    std::vector<Place> places;
+    const int reach = static_cast<int>(std::ceil(kFar / kStep));
+    for (int iy = -reach; iy <= reach; ++iy) {
+        for (int ix = -reach; ix <= reach; ++ix) {
+            const Eigen::Vector2d at(centre.x() + kStep * ix, centre.y() + kStep * iy);
+            const double off = std::abs((at - centre.head<2>().cast<double>()).norm() - 1.2);
+            if ((at - centre.head<2>().cast<double>()).norm() > kFar) continue;
+            if (!IsFreePosition(scene, Eigen::Vector3d(at.x(), at.y(), 0.5), clearance_m)) continue;
+            const Eigen::Vector3f eye(static_cast<float>(at.x()), static_cast<float>(at.y()),
+                                      static_cast<float>(eye_height_m));
+            int seen = 0;
+            for (const SurfaceSample& s : t) {
+                const Eigen::Vector3f d = eye - s.position;
+                const float dist = d.norm();
+                if (dist < kNear || dist > kFar || s.normal.dot(d) < 0.25f * dist) continue;
+                if (!SightStaysInRoom(scene, at, s.position.head<2>().cast<double>())) continue;
+                if (SightBlocked(eye, s.position, near)) continue;
+                ++seen;
+            }
+            if (seen > 0) places.push_back({at, seen, off});
+        }
+    }
+    std::stable_sort(places.begin(), places.end(), [](const Place& a, const Place& b) {
+        return a.seen > b.seen || (a.seen == b.seen && a.off < b.off);
+    });
+    std::vector<Eigen::Vector2d> out;
+    for (std::size_t i = 0; i < places.size() && static_cast<int>(i) < count; ++i) {
+        out.push_back(places[i].at);
+    }
+    return out;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Public
 // ---------------------------------------------------------------------------------------------
@@ -348,8 +412,8 @@ std::vector<Eigen::Vector2d> CatmullRom(const std::vector<Eigen::Vector2d>& poin
     return out;
 }
 
-WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max_length_m,
-                  Rng& rng) {
+WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max_length_m, Rng& rng,
+                  const WalkFocus* focus) {
     SGF_ASSERT(scene.floor_polygon.size() >= 3);
     // Plan with a margin so the spline's corner cutting and the shake keep the clearance. A
     // passage narrower than that margin, whose cells are still the clearance plus three
@@ -387,7 +451,28 @@ WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max
     }
     const int start = candidates[static_cast<std::size_t>(
         rng.UniformInt(0, static_cast<int>(candidates.size()) - 1))];
-    std::vector<int> waypoints = SpreadWaypoints(grid, Dijkstra(grid, start), start);
+    const ShortestPaths from_start = Dijkstra(grid, start);
+    std::vector<int> first = {start};
+    if (focus != nullptr) {
+        for (const Eigen::Vector2d& place : focus->places) {
+            if (static_cast<int>(first.size()) >= kMaxWaypoints) break;
+            int nearest = -1;
+            double nearest_d = 0.3;
+            for (int i = 0; i < grid.Size(); ++i) {
+                // Passages too: what a focused walk must see may be seen only from one.
+                if (from_start.dist[i] == kInf || !grid.free[i]) continue;
+                const double d = (grid.Center(i) - place).norm();
+                if (d <= nearest_d) {
+                    nearest_d = d;
+                    nearest = i;
+                }
+            }
+            if (nearest >= 0 && std::find(first.begin(), first.end(), nearest) == first.end()) {
+                first.push_back(nearest);
+            }
+        }
+    }
+    std::vector<int> waypoints = SpreadWaypoints(grid, from_start, first);
     if (waypoints.size() < 2) {
         // The start's pocket of free space has no cell kWaypointSpacingM away: the camera would
         // only turn on the spot for the whole scan (generator version 5 and before). Start instead
@@ -397,7 +482,7 @@ WalkPath PlanWalk(const Scene& scene, const TrajectoryParams& params, double max
             const Grid& g = walk_grid(k);
             const int roomy = RoomiestCellOfLargestArea(g);
             if (roomy < 0) continue;
-            std::vector<int> spread = SpreadWaypoints(g, Dijkstra(g, roomy), roomy);
+            std::vector<int> spread = SpreadWaypoints(g, Dijkstra(g, roomy), {roomy});
             if (spread.size() < 2) continue;
             grid = g;
             waypoints = std::move(spread);

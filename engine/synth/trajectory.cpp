@@ -142,12 +142,13 @@ double WalkLength(const std::vector<Pose>& poses) {
 namespace {
 
 // Camera positions: the planned walk, eased in and out, at a slowly swaying height.
-std::vector<Eigen::Vector3d> Eyes(const Scene& scene, const TrajectoryParams& params, Rng& rng) {
+std::vector<Eigen::Vector3d> Eyes(const Scene& scene, const TrajectoryParams& params, Rng& rng,
+                                  const WalkFocus* focus) {
     const int frames = params.frames;
     const double duration = frames / params.fps;
     const double budget = 0.8 * params.max_speed_mps * std::max(0.0, duration - 1.0);
     Rng path_rng = rng.Fork(1);
-    const WalkPath walk = PlanWalk(scene, params, budget, path_rng);
+    const WalkPath walk = PlanWalk(scene, params, budget, path_rng, focus);
     const std::vector<double> along =
         ArcLengths(frames, params.fps, std::min(budget, walk.Length()));
     const double lo = params.min_height_m, hi = params.max_height_m;
@@ -164,11 +165,12 @@ std::vector<Eigen::Vector3d> Eyes(const Scene& scene, const TrajectoryParams& pa
 
 // Look directions: keyframes by the view picker, interpolated and rate-limited per frame.
 std::vector<LookKey> Looks(const Scene& scene, const TrajectoryParams& params,
-                           const std::vector<Eigen::Vector3d>& eyes, Rng& rng) {
+                           const std::vector<Eigen::Vector3d>& eyes, Rng& rng,
+                           const WalkFocus* focus) {
     const int frames = static_cast<int>(eyes.size());
     const double duration = frames / params.fps;
     Rng pick_rng = rng.Fork(2);
-    ViewPicker picker(scene, params, rng.Fork(4).NextU64());
+    ViewPicker picker(scene, params, rng.Fork(4).NextU64(), focus);
     const int keys = static_cast<int>(std::ceil(duration / params.look_interval_s)) + 1;
     std::vector<double> key_yaw, key_pitch;
     LookKey previous;
@@ -191,13 +193,13 @@ std::vector<LookKey> Looks(const Scene& scene, const TrajectoryParams& params,
 }  // namespace
 
 std::vector<Pose> GenerateTrajectory(const Scene& scene, const TrajectoryParams& params,
-                                     std::uint64_t seed) {
+                                     std::uint64_t seed, const WalkFocus* focus) {
     SGF_ASSERT(params.fps > 0.0 && params.look_interval_s > 0.0f);
     const int frames = params.frames;
     if (frames <= 0) return {};
     Rng rng(seed);
-    const std::vector<Eigen::Vector3d> eyes = Eyes(scene, params, rng);
-    const std::vector<LookKey> looks = Looks(scene, params, eyes, rng);
+    const std::vector<Eigen::Vector3d> eyes = Eyes(scene, params, rng, focus);
+    const std::vector<LookKey> looks = Looks(scene, params, eyes, rng, focus);
     Rng shake_rng = rng.Fork(3);
     std::vector<std::vector<double>> shake(6);
     for (int c = 0; c < 6; ++c) {

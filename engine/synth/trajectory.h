@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "engine/core/camera.h"
+#include "engine/synth/coverage.h"
 #include "engine/synth/scene.h"
 
 namespace sgf::synth {
@@ -37,10 +38,23 @@ struct TrajectoryParams {
     bool picker_occlusion = false;
 };
 
+/// Objects a walk must look at: the focused candidates of the choice of walk
+/// (CaptureParams::walk_focus_candidates) target what the best walk so far left at risk of
+/// staying below half coverage.
+struct WalkFocus {
+    /// Per object, the samples of its visible surface still to be seen (all of one object).
+    /// The view picker counts them with the weight of `weight` objects each.
+    std::vector<std::vector<SurfaceSample>> targets;
+    /// Floor positions (world x, y) the walk passes first, in this order.
+    std::vector<Eigen::Vector2d> places;
+    float weight = 8.0f;
+};
+
 /// Camera-to-world poses (OpenCV axes, world z up, metres), one per frame at `params.fps`.
-/// Deterministic in (scene, params, seed).
+/// Deterministic in (scene, params, seed, focus). With `focus`, the walk first passes its
+/// places and the view picker favours its targets.
 std::vector<Pose> GenerateTrajectory(const Scene& scene, const TrajectoryParams& params,
-                                     std::uint64_t seed);
+                                     std::uint64_t seed, const WalkFocus* focus = nullptr);
 
 /// True when `point` (world, metres) lies inside the floor polygon at least `clearance_m` from
 /// its edges, between the floor and the wall top, and outside every object's box grown by

@@ -19,8 +19,10 @@ bool SegmentsCross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eig
     return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
 }
 
-// True when the floor-plan segment eye -> target stays inside the room (L-shaped rooms).
-bool LineOfSight(const Scene& scene, const Eigen::Vector2d& eye, const Eigen::Vector2d& target) {
+}  // namespace
+
+bool SightStaysInRoom(const Scene& scene, const Eigen::Vector2d& eye,
+                      const Eigen::Vector2d& target) {
     const auto& poly = scene.floor_polygon;
     // Stop short of the target: wall samples lie on the polygon itself.
     const Eigen::Vector2d end = eye + 0.97 * (target - eye);
@@ -33,7 +35,6 @@ bool LineOfSight(const Scene& scene, const Eigen::Vector2d& eye, const Eigen::Ve
     return true;
 }
 
-// True when the segment a -> b meets `box` (slab test).
 bool SegmentHitsBox(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
                     const Eigen::AlignedBox3f& box) {
     float t0 = 0.0f, t1 = 1.0f;
@@ -52,9 +53,35 @@ bool SegmentHitsBox(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
     return true;
 }
 
-}  // namespace
+std::vector<Eigen::AlignedBox3f> ClosedPrimitiveBoxes(const Scene& scene) {
+    std::vector<Eigen::AlignedBox3f> boxes;
+    for (const SceneObject& o : scene.objects) {
+        for (const ObjectPart& part : o.parts) {
+            for (const Solid& solid : part.solids) {
+                Eigen::AlignedBox3f b = solid.box;
+                b.min().array() += 0.003f;  // a sample on a face is not behind its own box
+                b.max().array() -= 0.003f;
+                if (!b.isEmpty()) boxes.push_back(b);
+            }
+        }
+    }
+    return boxes;
+}
 
-ViewPicker::ViewPicker(const Scene& scene, const TrajectoryParams& params, std::uint64_t seed)
+bool SightBlocked(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
+                  const std::vector<Eigen::AlignedBox3f>& boxes) {
+    const Eigen::Vector3f d = target - eye;
+    const float dist = d.norm();
+    if (dist < 0.05f) return false;
+    const Eigen::Vector3f end = eye + d * ((dist - 0.02f) / dist);  // stop short of the face
+    for (const Eigen::AlignedBox3f& box : boxes) {
+        if (SegmentHitsBox(eye, end, box)) return true;
+    }
+    return false;
+}
+
+ViewPicker::ViewPicker(const Scene& scene, const TrajectoryParams& params, std::uint64_t seed,
+                       const WalkFocus* focus)
     : scene_(scene), params_(params) {
     // Coarse samples: enough to rank directions, cheap enough for dozens per keyframe.
     CoverageParams coarse;
@@ -67,20 +94,19 @@ ViewPicker::ViewPicker(const Scene& scene, const TrajectoryParams& params, std::
     std::vector<int> counts;
     samples_ = SampleVisibleSurface(scene, coarse, seed, &counts);
     for (const SurfaceSample& s : samples_) weight_.push_back(1.0f / counts[s.object_index]);
-    seen_.assign(samples_.size(), 0);
-    hidden_.assign(samples_.size(), 0);
-    if (params.picker_occlusion) {
-        for (const SceneObject& o : scene.objects) {
-            for (const ObjectPart& part : o.parts) {
-                for (const Solid& solid : part.solids) {
-                    Eigen::AlignedBox3f b = solid.box;
-                    b.min().array() += 0.003f;  // a sample on a face is not behind its own box
-                    b.max().array() -= 0.003f;
-                    if (!b.isEmpty()) boxes_.push_back(b);
-                }
+    if (focus != nullptr) {
+        // The focused targets join the coarse samples (which may leave out what lies inside
+        // another object's box, such as objects on shelves), each object weighing `weight`.
+        for (const std::vector<SurfaceSample>& t : focus->targets) {
+            for (const SurfaceSample& s : t) {
+                samples_.push_back(s);
+                weight_.push_back(focus->weight / static_cast<float>(t.size()));
             }
         }
     }
+    seen_.assign(samples_.size(), 0);
+    hidden_.assign(samples_.size(), 0);
+    if (params.picker_occlusion) boxes_ = ClosedPrimitiveBoxes(scene);
 }
 
 void ViewPicker::MarkHidden(const Eigen::Vector3d& eye) {
@@ -88,16 +114,8 @@ void ViewPicker::MarkHidden(const Eigen::Vector3d& eye) {
     for (std::size_t i = 0; i < samples_.size(); ++i) {
         hidden_[i] = 0;
         if (seen_[i]) continue;
-        const Eigen::Vector3f d = samples_[i].position - e;
-        const float dist = d.norm();
-        if (dist > 4.0f || dist < 0.05f) continue;
-        const Eigen::Vector3f end = e + d * ((dist - 0.02f) / dist);  // stop short of the face
-        for (const Eigen::AlignedBox3f& box : boxes_) {
-            if (SegmentHitsBox(e, end, box)) {
-                hidden_[i] = 1;
-                break;
-            }
-        }
+        if ((samples_[i].position - e).norm() > 4.0f) continue;
+        hidden_[i] = SightBlocked(e, samples_[i].position, boxes_) ? 1 : 0;
     }
 }
 
@@ -118,7 +136,8 @@ double ViewPicker::Gain(const Eigen::Vector3d& eye, const LookKey& look, bool ma
         if (std::abs(d.dot(right)) > tx * z || std::abs(d.dot(down)) > ty * z) continue;
         const double dist = d.norm();
         if (-samples_[i].normal.cast<double>().dot(d) < 0.25 * dist) continue;  // grazing/back
-        if (!LineOfSight(scene_, eye.head<2>(), samples_[i].position.head<2>().cast<double>())) {
+        if (!SightStaysInRoom(scene_, eye.head<2>(),
+                              samples_[i].position.head<2>().cast<double>())) {
             continue;
         }
         gain += weight_[i];

@@ -15,6 +15,23 @@
 
 namespace sgf::synth {
 
+/// True when the floor-plan segment from `eye` to just short of `target` stays inside the
+/// room (walls of L-shaped rooms block it).
+bool SightStaysInRoom(const Scene& scene, const Eigen::Vector2d& eye,
+                      const Eigen::Vector2d& target);
+
+/// True when the segment a -> b meets `box`.
+bool SegmentHitsBox(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                    const Eigen::AlignedBox3f& box);
+
+/// The boxes of every closed primitive (Solid) of the scene, shrunk by 3 mm so that a point
+/// on a face is not inside its own box: what furniture hides behind.
+std::vector<Eigen::AlignedBox3f> ClosedPrimitiveBoxes(const Scene& scene);
+
+/// True when the sight line from `eye` to 2 cm short of `target` crosses one of `boxes`.
+bool SightBlocked(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
+                  const std::vector<Eigen::AlignedBox3f>& boxes);
+
 /// A look direction.
 struct LookKey {
     double yaw = 0.0;    ///< radians about +z from +x (unwrapped along a trajectory)
@@ -26,7 +43,9 @@ struct LookKey {
 /// boxes of closed primitives once per keyframe).
 class ViewPicker {
 public:
-    ViewPicker(const Scene& scene, const TrajectoryParams& params, std::uint64_t seed);
+    /// With `focus`, the samples of its objects weigh WalkFocus::weight times as much.
+    ViewPicker(const Scene& scene, const TrajectoryParams& params, std::uint64_t seed,
+               const WalkFocus* focus = nullptr);
     /// The look for the next keyframe at `eye` (world, metres); `previous` is the last one,
     /// or null for the first. Marks what it shows as seen.
     LookKey Pick(const Eigen::Vector3d& eye, const LookKey* previous, Rng& rng);

@@ -171,7 +171,7 @@ TEST(SynthCliTest, WalkCandidatesAreRecordedInSceneJson) {
     const fs::path out = TempDir("walks") / "data";
     const Result r = RunSgfusion("synth --out " + out.string() +
                                  " --scenes 1 --seed 3 --frames 60 --width 64 --height 48"
-                                 " --walk-candidates 3");
+                                 " --walk-candidates 3 --walk-focus 2");
     ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find("choice of walk"), std::string::npos) << r.out;
     const nlohmann::json j =
@@ -180,10 +180,19 @@ TEST(SynthCliTest, WalkCandidatesAreRecordedInSceneJson) {
     EXPECT_EQ(j["walk_choice"]["candidates"], 3);
     EXPECT_EQ(j["walk_choice"]["score_stride_frames"], 3);
     EXPECT_EQ(j["walk_choice"]["score_width"], 64);  // 160 or the capture width if smaller
+    EXPECT_DOUBLE_EQ(j["walk_choice"]["score_coverage"].get<double>(), 0.6);
+    EXPECT_EQ(j["walk_choice"]["focus_candidates"], 2);
+    const int focus_walks = j["walk_choice"]["focus_walks"].get<int>();
+    EXPECT_GE(focus_walks, 0);
+    EXPECT_LE(focus_walks, 2);
     const int chosen = j["walk_choice"]["chosen"].get<int>();
     EXPECT_GE(chosen, 0);
-    EXPECT_LT(chosen, 3);
-    EXPECT_EQ(j["walk_choice"]["chosen_picker_occlusion"].get<bool>(), chosen % 2 == 1);
+    EXPECT_LT(chosen, 3 + focus_walks);
+    // Focused walks (numbered after the others) name their objects; the others none.
+    EXPECT_EQ(j["walk_choice"]["chosen_focus_objects"].empty(), chosen < 3);
+    if (chosen < 3) {
+        EXPECT_EQ(j["walk_choice"]["chosen_picker_occlusion"].get<bool>(), chosen % 2 == 1);
+    }
 }
 
 TEST(SynthCliTest, BadArgumentsAreOneLineWithStatus2) {
@@ -193,7 +202,8 @@ TEST(SynthCliTest, BadArgumentsAreOneLineWithStatus2) {
           "synth --out " + out + " --room garage", "synth --out " + out + " --frames -1",
           "synth --out " + out + " --width 8", std::string("synth --stats a --contact-sheet b"),
           "synth --contact-sheet " + out, "synth --out " + out + " --bogus",
-          "synth --out " + out + " --walk-candidates 0"}) {
+          "synth --out " + out + " --walk-candidates 0",
+          "synth --out " + out + " --walk-focus -1"}) {
         const Result r = RunSgfusion(args);
         EXPECT_EQ(r.status, 2) << args << ": " << r.out;
         EXPECT_EQ(CountLines(r.out), 1) << args << ": " << r.out;

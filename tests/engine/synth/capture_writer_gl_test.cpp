@@ -18,6 +18,7 @@
 #include "engine/synth/dataset_writer.h"
 #include "engine/synth/jpeg_encoder.h"
 #include "engine/synth/lighting.h"
+#include "engine/synth/shapes.h"
 #include "engine/synth/stats.h"
 #include "tests/engine/synth/capture_test_scene.h"
 #include "tests/support/gl_fixture.h"
@@ -177,6 +178,85 @@ TEST_F(CaptureWriterTest, WalkChoiceWritesTheCandidateThatCoversMost) {
     EXPECT_EQ(meta_b["walk_choice"]["chosen_picker_occlusion"], b.chosen_walk % 2 == 1);
     EXPECT_FALSE(meta_b["trajectory_params"].contains("picker_occlusion"));
     EXPECT_NEAR(meta_b["coverage"]["mean"].get<double>(), mean_b, 1e-5);
+}
+
+// The test room with a shelf of solid boards against the y = 0 wall, a small box on its bottom
+// board and a bench in front of it (ids 9, 10, 11). The view picker's coarse samples leave out what
+// lies inside another object's box, so an unfocused walk looks at the box only by chance.
+synth::Scene MakeRoomWithShelf() {
+    synth::Scene s = MakeTestRoom();
+    auto add = [&](const std::vector<Eigen::AlignedBox3f>& boxes, int class_id) {
+        synth::SceneObject o;
+        o.id = static_cast<std::uint32_t>(s.objects.size() + 1);
+        o.class_id = class_id;
+        synth::MeshBuilder b(0.1f);
+        for (const Eigen::AlignedBox3f& box : boxes) {
+            b.Box(box, synth::Material{});
+            o.bounds.extend(box);
+        }
+        std::vector<synth::Solid> solids = b.Solids();  // before Take, which empties them
+        o.parts.push_back({"body", b.Take(), std::move(solids)});
+        s.objects.push_back(std::move(o));
+    };
+    using V = Eigen::Vector3f;
+    add({{V(0.4f, 0.0f, 0.0f), V(1.4f, 0.4f, 0.04f)},    // bottom board
+         {V(0.4f, 0.0f, 0.45f), V(1.4f, 0.4f, 0.48f)},   // middle board
+         {V(0.4f, 0.0f, 0.86f), V(1.4f, 0.4f, 0.9f)},    // top board
+         {V(0.4f, 0.0f, 0.04f), V(0.44f, 0.4f, 0.86f)},  // sides
+         {V(1.36f, 0.0f, 0.04f), V(1.4f, 0.4f, 0.86f)}},
+        9);                                                  // bookshelf
+    add({{V(0.8f, 0.1f, 0.04f), V(1.0f, 0.3f, 0.2f)}}, 19);  // otherfurniture
+    add({{V(0.3f, 0.5f, 0.0f), V(1.5f, 0.9f, 0.5f)}}, 19);   // a bench in front of the shelf
+    s.relationships.push_back({9, 1, io::kStandingOn});
+    s.relationships.push_back({10, 9, io::kSupportedBy});
+    s.relationships.push_back({11, 1, io::kStandingOn});
+    return s;
+}
+
+// Walks focused on what the best of two walks leaves below half (the box on the shelf's bottom
+// board, which the unfocused walks hardly see, among them): a focused walk, which passes where
+// those objects are in sight and looks at them, leaves fewer below half. scene.json names the
+// objects it was focused on.
+TEST_F(CaptureWriterTest, FocusedWalksLookAtWhatTheBestWalkMissed) {
+    const fs::path root = TempDir("focus");
+    synth::CaptureParams two = SmallParams(300);
+    two.walk_candidates = 2;
+    two.walk_score_stride = 1;
+    two.walk_score_coverage = synth::kPoorCoverage;  // scored as written: every frame, full size
+    two.walk_focus_candidates = 0;
+    synth::CaptureParams focused = two;
+    focused.walk_focus_candidates = 2;
+    const synth::Scene scene = MakeRoomWithShelf();
+    auto write = [&](const fs::path& folder, const synth::CaptureParams& p) {
+        const synth::SceneIdentity id{folder.filename().string(), 1, 0, 77};
+        return synth::WriteSceneFolder(scene, p, id, folder.string(), &renderer());
+    };
+    const synth::SceneWriteResult a = write(root / "two" / "scene_0000", two);
+    const synth::SceneWriteResult b = write(root / "focused" / "scene_0000", focused);
+    auto poor = [](const synth::SceneWriteResult& r) {
+        return std::count_if(r.coverage.begin(), r.coverage.end(),
+                             [](const auto& c) { return c.Fraction() < synth::kPoorCoverage; });
+    };
+    ASSERT_EQ(a.coverage.size(), 11u);
+    std::printf(
+        "below half: %d with two walks, %d with focused walks (walk %d of %d focused); "
+        "the box on the bottom board %.2f and %.2f\n",
+        static_cast<int>(poor(a)), static_cast<int>(poor(b)), b.chosen_walk, b.focus_walks,
+        a.coverage[9].Fraction(), b.coverage[9].Fraction());
+    ASSERT_LT(a.coverage[9].Fraction(), synth::kPoorCoverage) << "the box is too easy to see";
+    EXPECT_EQ(a.focus_walks, 0);
+    EXPECT_GE(b.focus_walks, 1);
+    EXPECT_GE(b.chosen_walk, 2) << "a focused walk is the best";
+    EXPECT_FALSE(b.chosen_focus.empty());
+    // Scored on every frame at the capture size, the choice is on the written coverage.
+    EXPECT_LT(poor(b), poor(a));
+    const auto meta = nlohmann::json::parse(
+        io::ReadTextFile((root / "focused" / "scene_0000" / "scene.json").string()));
+    EXPECT_EQ(meta["walk_choice"]["focus_candidates"], 2);
+    EXPECT_EQ(meta["walk_choice"]["focus_walks"], b.focus_walks);
+    EXPECT_EQ(meta["walk_choice"]["chosen"], b.chosen_walk);
+    EXPECT_EQ(meta["walk_choice"]["chosen_focus_objects"].get<std::vector<std::uint32_t>>(),
+              b.chosen_focus);
 }
 
 // With glass_no_depth, depth is missing wherever glass is the nearest surface, and only

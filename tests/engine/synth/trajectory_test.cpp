@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "engine/synth/dataset_writer.h"
+#include "engine/synth/path_planner.h"
 #include "engine/synth/random.h"
 #include "engine/synth/scene.h"
 #include "engine/synth/shapes.h"
@@ -183,6 +184,50 @@ TEST(ViewPickerTest, WithOcclusionItLooksAtWhatFurnitureDoesNotHide) {
             }
         }
     }
+}
+
+// A box on the bottom board of a shelf against the far wall, with a bed-high block in front of
+// the shelf's left half. The places from which to look at the box's front face are in front of
+// the shelf, far enough back to see under the middle board, and never where the block is in the
+// way, however near 1.2 m they are.
+TEST(FocusPlacesTest, PlacesSeeTheTargetsPastTheFurnitureInFront) {
+    Scene scene;
+    scene.floor_polygon = {{0, 0}, {5, 0}, {5, 4}, {0, 4}};
+    scene.wall_height_m = 2.6f;
+    AddSolidBox(&scene, {1.5f, 3.6f, 0.0f}, {2.5f, 4.0f, 0.05f});   // bottom board
+    AddSolidBox(&scene, {1.5f, 3.6f, 0.4f}, {2.5f, 4.0f, 0.43f});   // middle board
+    AddSolidBox(&scene, {1.5f, 3.6f, 0.8f}, {2.5f, 4.0f, 0.83f});   // top board
+    AddSolidBox(&scene, {1.45f, 3.6f, 0.0f}, {1.5f, 4.0f, 0.83f});  // sides
+    AddSolidBox(&scene, {2.5f, 3.6f, 0.0f}, {2.55f, 4.0f, 0.83f});
+    AddSolidBox(&scene, {1.9f, 3.75f, 0.05f}, {2.1f, 3.9f, 0.2f});  // the box
+    const Eigen::AlignedBox3f block(Eigen::Vector3f(0.0f, 2.4f, 0.0f),
+                                    Eigen::Vector3f(1.9f, 3.5f, 0.6f));
+    AddSolidBox(&scene, block.min(), block.max());
+    std::vector<SurfaceSample> targets;  // the box's front face
+    for (int i = 0; i < 5; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            targets.push_back({Eigen::Vector3f(1.92f + 0.04f * i, 3.75f, 0.07f + 0.05f * j),
+                               Eigen::Vector3f(0, -1, 0), 5});
+        }
+    }
+    const double eye_z = 1.4;
+    const std::vector<Eigen::Vector2d> places = FocusPlaces(scene, targets, 0.4f, eye_z, 40);
+    ASSERT_GE(places.size(), 10u);
+    auto clear = [&](const Eigen::Vector2d& p) {  // targets the block does not hide from p
+        const Eigen::Vector3f eye(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                  static_cast<float>(eye_z));
+        int n = 0;
+        for (const SurfaceSample& t : targets) n += SegmentHitsBox(eye, t.position, block) ? 0 : 1;
+        return n;
+    };
+    EXPECT_EQ(clear(places.front()), static_cast<int>(targets.size()));
+    for (const Eigen::Vector2d& p : places) {
+        EXPECT_TRUE(IsFreePosition(scene, Eigen::Vector3d(p.x(), p.y(), 0.5), 0.4f));
+        EXPECT_LT(p.y(), 3.1) << "too close to see under the middle board: " << p.transpose();
+        EXPECT_GT(clear(p), 0) << "behind the block: " << p.transpose();
+        EXPECT_LE((p - Eigen::Vector2d(2.0, 3.75)).norm(), 3.5);
+    }
+    EXPECT_TRUE(FocusPlaces(scene, {}, 0.4f, eye_z, 40).empty());
 }
 
 }  // namespace
