@@ -50,7 +50,7 @@ struct SynthArgs {
     std::string sensor_file;
     int per_scene = 3;
     int max_scenes = 4;
-    int walk_candidates = 1;
+    int walk_candidates = 8;  // generator version 8 (version 7: 1)
     int walk_focus = 4;
 };
 
@@ -209,7 +209,8 @@ void RegisterSynthCommand(CLI::App& app, CommandRun& run) {
     cmd->add_option("--height", args->height, "image height, pixels")->check(CLI::Range(16, 4096));
     cmd->add_flag("--clean", args->clean, "no sensor noise or missing depth");
     cmd->add_option("--walk-candidates", args->walk_candidates,
-                    "walks planned per scene; the one that covers its objects best is written")
+                    "walks planned per scene; the one that covers its objects best is written "
+                    "(default 8; 1: the single walk of generator version 7)")
         ->check(CLI::Range(1, 64));
     cmd->add_option("--walk-focus", args->walk_focus,
                     "with --walk-candidates > 1, walks focused on the objects the best one leaves "

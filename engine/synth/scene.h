@@ -95,6 +95,6 @@ struct SceneParams {
 Scene GenerateScene(const SceneParams& params, std::uint64_t seed);
 
 /// Version of the generator, written to scene.json; bump it when output changes.
-inline constexpr const char* kGeneratorVersion = "7";
+inline constexpr const char* kGeneratorVersion = "8";
 
 }  // namespace sgf::synth

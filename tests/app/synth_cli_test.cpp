@@ -80,6 +80,12 @@ TEST(SynthCliTest, SceneJsonRecordsTheWalkOfItsPoses) {
     char line[64];
     std::snprintf(line, sizeof(line), "camera walks: shortest %.1f m (scene_0000)", recorded);
     EXPECT_NE(r.out.find(line), std::string::npos) << r.out;
+    // Generator version 8: by default the written walk is the best of eight and of up to four
+    // focused ones (docs/DATASET.md, "Focused walks").
+    EXPECT_EQ(j.at("generator_version"), "8");
+    ASSERT_TRUE(j.contains("walk_choice")) << j.dump();
+    EXPECT_EQ(j["walk_choice"]["candidates"], 8);
+    EXPECT_EQ(j["walk_choice"]["focus_candidates"], 4);
 }
 
 TEST(SynthCliTest, RerunsSkipFinishedScenesAndAreByteIdentical) {
