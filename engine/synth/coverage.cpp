@@ -298,6 +298,26 @@ std::vector<SurfaceSample> CoverageCounter::Unobserved(std::uint32_t object_inde
     return out;
 }
 
+int CoverageCounter::CountNewlyObserved(std::uint32_t object_index, const CameraIntrinsics& k,
+                                        const Pose& T_camera_to_world, const DepthImage& depth_m,
+                                        const IdImage& ids, float max_range_m) const {
+    SGF_ASSERT(depth_m.width() == k.width && depth_m.height() == k.height);
+    SGF_ASSERT(ids.width() == k.width && ids.height() == k.height);
+    const Eigen::Matrix4f T = T_camera_to_world.inverse().matrix().cast<float>();
+    const Eigen::Matrix3f R = T.topLeftCorner<3, 3>();
+    const Eigen::Vector3f t = T.topRightCorner<3, 1>();
+    const std::uint32_t id = scene_.objects[object_index].id;
+    int n = 0;
+    for (const std::size_t i : unseen_) {
+        const SurfaceSample& s = samples_[i];
+        if (s.object_index == object_index &&
+            SeenInView(s, id, R, t, k, depth_m, ids, max_range_m, params_)) {
+            ++n;
+        }
+    }
+    return n;
+}
+
 double MeanCoverage(const std::vector<ObjectCoverage>& coverage) {
     if (coverage.empty()) return 0.0;
     double sum = 0.0;

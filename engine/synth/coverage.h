@@ -91,6 +91,11 @@ public:
     /// The samples of object `object_index` on its visible surface that no frame has observed
     /// yet (what a walk focused on the object should look at).
     std::vector<SurfaceSample> Unobserved(std::uint32_t object_index) const;
+    /// How many samples of object `object_index` that no frame has observed yet one more frame
+    /// (as AddFrame takes it) would observe; the counter is left as it is.
+    int CountNewlyObserved(std::uint32_t object_index, const CameraIntrinsics& intrinsics,
+                           const Pose& T_camera_to_world, const DepthImage& depth_m,
+                           const IdImage& ids, float max_range_m) const;
 
 private:
     const Scene& scene_;

@@ -148,9 +148,9 @@ WalkFocus FocusOnPoorObjects(const Scene& scene, const TrajectoryParams& traject
             const Pose pose = render::LookAt(eye, centre, Eigen::Vector3d::UnitZ());
             renderer.BeginFrame(FrameView(k, pose), kBackground);
             renderer.Draw(mesh, {.shaded = false});
-            CoverageCounter probe = scored;
-            probe.AddFrame(k, pose, renderer.ReadDepth(), renderer.ReadIds(), range);
-            const int gain = probe.Report()[i].observed - report[i].observed;
+            const int gain =
+                scored.CountNewlyObserved(static_cast<std::uint32_t>(i), k, pose,
+                                          renderer.ReadDepth(), renderer.ReadIds(), range);
             if (gain > best_gain) {
                 best_gain = gain;
                 best_place = place;

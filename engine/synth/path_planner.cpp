@@ -335,8 +335,9 @@ std::vector<Eigen::Vector2d> FocusPlaces(const Scene& scene,
     for (int iy = -reach; iy <= reach; ++iy) {
         for (int ix = -reach; ix <= reach; ++ix) {
             const Eigen::Vector2d at(centre.x() + kStep * ix, centre.y() + kStep * iy);
-            const double off = std::abs((at - centre.head<2>().cast<double>()).norm() - 1.2);
-            if ((at - centre.head<2>().cast<double>()).norm() > kFar) continue;
+            const double across = (at - centre.head<2>().cast<double>()).norm();
+            if (across > kFar) continue;
+            const double off = std::abs(across - 1.2);
             if (!IsFreePosition(scene, Eigen::Vector3d(at.x(), at.y(), 0.5), clearance_m)) continue;
             const Eigen::Vector3f eye(static_cast<float>(at.x()), static_cast<float>(at.y()),
                                       static_cast<float>(eye_height_m));
