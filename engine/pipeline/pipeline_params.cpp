@@ -21,7 +21,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SegmentationParams, normal_dot_m
                                                 concavity_tolerance_rel, plane_dist_rel,
                                                 depth_jump_rel, eight_connected, min_region_px,
                                                 edge_fill_iterations, edge_fill_on_plane,
-                                                color_step_max)
+                                                color_step_max, color_part_px_min,
+                                                color_part_mean_min)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(FusionParams, index_map_scale, assoc_depth_rel,
                                                 assoc_depth_abs_m, assoc_normal_dot_min,
                                                 confidence_max, stable_confidence,
@@ -126,6 +127,8 @@ void ValidatePipelineParams(const PipelineParams& p, const std::string& source) 
     c.AboveUpTo("recon.segmentation.depth_jump_rel", sg.depth_jump_rel, 0.0f, 1.0f);
     c.AtLeast("recon.segmentation.min_region_px", sg.min_region_px, 1);
     c.AtLeast("recon.segmentation.color_step_max", sg.color_step_max, 0.0f);
+    c.AtLeast("recon.segmentation.color_part_px_min", sg.color_part_px_min, 0);
+    c.AtLeast("recon.segmentation.color_part_mean_min", sg.color_part_mean_min, 0.0f);
     c.Within("recon.segmentation.edge_fill_iterations", sg.edge_fill_iterations, 0, 100);
     const recon::FusionParams& fu = p.recon.fusion;
     c.Within("recon.fusion.index_map_scale", fu.index_map_scale, 1, 16);

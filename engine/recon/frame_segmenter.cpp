@@ -28,7 +28,8 @@ int ColorMax2(float color_step_max) {
 int FrameSegmenter::Segment(const FrameGeometry& g, Image<int>* labels) {
     SGF_ASSERT(params_.min_region_px >= 1 && params_.edge_fill_iterations >= 0);
     ComputeEdges(g);
-    const int regions = GrowRegions(g, labels);
+    int regions = GrowRegions(g, labels);
+    if (ColorParts()) regions = SplitByColor(g, labels, regions);
     FillEdges(g, labels);
     return regions;
 }
@@ -112,7 +113,7 @@ int FrameSegmenter::GrowRegions(const FrameGeometry& g, Image<int>* labels) {
     int next = 1;
     const Rgb8* color = g.color.data();
     const bool has_color = g.color.width() == w && g.color.height() == h;
-    const int color_max2 = has_color ? ColorMax2(params_.color_step_max) : 0;
+    const int color_max2 = has_color && !ColorParts() ? ColorMax2(params_.color_step_max) : 0;
     for (int seed = 0; seed < w * h; ++seed) {
         if (edge[seed] || lab[seed] != 0) continue;
         int size = 0;
@@ -151,6 +152,132 @@ int FrameSegmenter::GrowRegions(const FrameGeometry& g, Image<int>* labels) {
     return kept;
 }
 
+// Colour parts. Pixel-to-pixel colour steps also cut textured surfaces (wood grain, printed
+// fabric, reflections) wherever their contours close. Here a geometric region is first cut into
+// pieces at every colour step; pieces of at least color_part_px_min pixels are parts, and parts
+// whose mean colours lie within color_part_mean_min of a larger part's group join it (a wall on
+// both sides of a window frame stays one). A region with one group stays whole. Otherwise every
+// pixel takes the group of the nearest part pixel (breadth first inside the region, ignoring
+// colour), so texture specks and thin colour bands go back to a part instead of becoming holes.
+int FrameSegmenter::SplitByColor(const FrameGeometry& g, Image<int>* labels, int regions) {
+    const int w = g.width(), h = g.height();
+    if (g.color.width() != w || g.color.height() != h) return regions;
+    const int color_max2 = ColorMax2(params_.color_step_max);
+    const float mean_min2 = params_.color_part_mean_min * params_.color_part_mean_min;
+    int* lab = labels->data();
+    const Rgb8* color = g.color.data();
+    // Pieces: 4-connected pixels of one region without a colour step between them.
+    piece_.assign(static_cast<std::size_t>(w) * h, -1);
+    struct Piece {
+        int region = 0, size = 0, group = -1;
+        double r = 0, g = 0, b = 0;
+    };
+    std::vector<Piece> pieces;
+    for (int seed = 0; seed < w * h; ++seed) {
+        if (lab[seed] == 0 || piece_[static_cast<std::size_t>(seed)] >= 0) continue;
+        const int id = static_cast<int>(pieces.size());
+        Piece pc;
+        pc.region = lab[seed];
+        stack_.clear();
+        stack_.push_back(seed);
+        piece_[static_cast<std::size_t>(seed)] = id;
+        while (!stack_.empty()) {
+            const int p = stack_.back();
+            stack_.pop_back();
+            ++pc.size;
+            pc.r += color[p].r, pc.g += color[p].g, pc.b += color[p].b;
+            const int px = p % w, py = p / w;
+            for (int k = 0; k < 4; ++k) {
+                const int qx = px + kDx4[k], qy = py + kDy4[k];
+                if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+                const int q = qy * w + qx;
+                if (lab[q] != pc.region || piece_[static_cast<std::size_t>(q)] >= 0) continue;
+                if (ColorDistance2(color[p], color[q]) > color_max2) continue;
+                piece_[static_cast<std::size_t>(q)] = id;
+                stack_.push_back(q);
+            }
+        }
+        pieces.push_back(pc);
+    }
+    // Parts, largest first, grouped per region by mean colour.
+    std::vector<int> order;
+    for (int i = 0; i < static_cast<int>(pieces.size()); ++i) {
+        if (pieces[static_cast<std::size_t>(i)].size >= params_.color_part_px_min)
+            order.push_back(i);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return pieces[static_cast<std::size_t>(a)].size > pieces[static_cast<std::size_t>(b)].size;
+    });
+    struct Group {
+        int region = 0;
+        double n = 0, r = 0, g = 0, b = 0;
+    };
+    std::vector<Group> groups;
+    std::vector<int> groups_of_region(static_cast<std::size_t>(regions) + 1, 0);
+    for (const int i : order) {
+        Piece& pc = pieces[static_cast<std::size_t>(i)];
+        const double r = pc.r / pc.size, gg = pc.g / pc.size, b = pc.b / pc.size;
+        for (std::size_t k = 0; k < groups.size() && pc.group < 0; ++k) {
+            const Group& gr = groups[k];
+            if (gr.region != pc.region) continue;
+            const double dr = gr.r / gr.n - r, dg = gr.g / gr.n - gg, db = gr.b / gr.n - b;
+            if (dr * dr + dg * dg + db * db < mean_min2) pc.group = static_cast<int>(k);
+        }
+        if (pc.group < 0) {
+            pc.group = static_cast<int>(groups.size());
+            groups.push_back({pc.region});
+            ++groups_of_region[static_cast<std::size_t>(pc.region)];
+        }
+        Group& gr = groups[static_cast<std::size_t>(pc.group)];
+        gr.n += pc.size, gr.r += pc.r, gr.g += pc.g, gr.b += pc.b;
+    }
+    // Regions with two or more groups: every pixel takes the nearest part pixel's group.
+    group_of_.assign(static_cast<std::size_t>(w) * h, -1);
+    queue_.clear();
+    for (int i = 0; i < w * h; ++i) {
+        if (lab[i] == 0 || groups_of_region[static_cast<std::size_t>(lab[i])] < 2) continue;
+        const int grp = pieces[static_cast<std::size_t>(piece_[static_cast<std::size_t>(i)])].group;
+        if (grp < 0) continue;
+        group_of_[static_cast<std::size_t>(i)] = grp;
+        queue_.push_back(i);
+    }
+    if (queue_.empty()) return regions;
+    for (std::size_t head = 0; head < queue_.size(); ++head) {
+        const int p = queue_[head];
+        const int px = p % w, py = p / w;
+        for (int k = 0; k < 4; ++k) {
+            const int qx = px + kDx4[k], qy = py + kDy4[k];
+            if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+            const int q = qy * w + qx;
+            if (lab[q] != lab[p] || group_of_[static_cast<std::size_t>(q)] >= 0) continue;
+            group_of_[static_cast<std::size_t>(q)] = group_of_[static_cast<std::size_t>(p)];
+            queue_.push_back(q);
+        }
+    }
+    // The first group of a region keeps its label; each other group becomes a new region.
+    std::vector<int> group_label(groups.size(), 0);
+    std::vector<char> region_kept(static_cast<std::size_t>(regions) + 1, 0);
+    int next = regions;
+    for (std::size_t k = 0; k < groups.size(); ++k) {
+        const auto r = static_cast<std::size_t>(groups[k].region);
+        if (groups_of_region[r] < 2) continue;
+        if (!region_kept[r]) {
+            region_kept[r] = 1;
+            group_label[k] = groups[k].region;
+        } else {
+            group_label[k] = ++next;
+        }
+    }
+    region_sizes_.assign(static_cast<std::size_t>(next) + 1, 0);
+    for (int i = 0; i < w * h; ++i) {
+        const int grp = group_of_[static_cast<std::size_t>(i)];
+        if (grp >= 0) lab[i] = group_label[static_cast<std::size_t>(grp)];
+        ++region_sizes_[static_cast<std::size_t>(lab[i])];
+    }
+    region_sizes_[0] = 0;
+    return next;
+}
+
 // Edge pixels would otherwise leave a gap of unlabelled surfels along every boundary. Each pass
 // gives an edge pixel the region of the adjacent labelled pixel nearest in depth (within the
 // depth-jump tolerance), reading the previous pass so regions grow by one pixel per pass. With
@@ -184,7 +311,8 @@ void FrameSegmenter::FillEdges(const FrameGeometry& g, Image<int>* labels) {
                          std::abs((vertex[i] - vertex[j]).dot(normal[j])) > plane_tol))
                         continue;
                     const float dz = std::abs(depth[j] - depth[i]);
-                    if (prev[j] != 0 && dz <= best) best = dz, best_label = prev[j];
+                    if (prev[j] == 0) continue;
+                    if (dz <= best) best = dz, best_label = prev[j];
                 }
                 if (best_label != 0) {
                     lab[i] = best_label;

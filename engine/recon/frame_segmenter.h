@@ -27,7 +27,11 @@ public:
 private:
     void ComputeEdges(const FrameGeometry& g);
     int GrowRegions(const FrameGeometry& g, Image<int>* labels);
+    int SplitByColor(const FrameGeometry& g, Image<int>* labels, int regions);
     void FillEdges(const FrameGeometry& g, Image<int>* labels);
+    bool ColorParts() const {
+        return params_.color_step_max > 0.0f && params_.color_part_px_min > 0;
+    }
 
     SegmentationParams params_;
     Image<std::uint8_t> edges_;
@@ -35,6 +39,7 @@ private:
     std::vector<int> stack_;
     std::vector<int> region_sizes_;
     std::vector<int> remap_;
+    std::vector<int> piece_, group_of_, queue_;
 };
 
 }  // namespace sgf::recon

@@ -27,6 +27,9 @@ ReconParams ScaledForWorkingArea(const ReconParams& params, long long working_px
     };
     ReconParams out = params;
     out.segmentation.min_region_px = scaled(params.segmentation.min_region_px);
+    if (params.segmentation.color_part_px_min > 0) {
+        out.segmentation.color_part_px_min = scaled(params.segmentation.color_part_px_min);
+    }
     out.propagation.overlap_px_min = scaled(params.propagation.overlap_px_min);
     out.propagation.new_segment_px_min = scaled(params.propagation.new_segment_px_min);
     out.propagation.split_region_px_min = scaled(params.propagation.split_region_px_min);

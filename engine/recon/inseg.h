@@ -20,7 +20,8 @@ namespace sgf::recon {
 /// Version of InSeg's behaviour beyond its parameters: bump it when a code change alters the
 /// segments that the same ReconParams give (caches of extracted graphs are keyed by it).
 /// 1: merge candidates only where the pair can vote (2026-12-20).
-inline constexpr int kInSegVersion = 1;
+/// 2: colour parts (color_part_px_min), on by default (2026-12-25).
+inline constexpr int kInSegVersion = 2;
 
 /// Wall-clock time of each stage of one frame, milliseconds.
 struct StageTimings {

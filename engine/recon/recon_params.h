@@ -35,15 +35,22 @@ struct SegmentationParams {
     float concavity_tolerance_rel = 0.001f;  ///< a pixel pair counts as concave only when
                                              ///< (n_i - n_j).(v_i - v_j) < -this * z_i (metres;
                                              ///< noise margin), >= 0
-    float plane_dist_rel = 0.002f;    ///< depth edge when either of two neighbours is further than
-                                      ///< this times z^2 (z in metres) from the other's tangent
-                                      ///< plane, 1/m, > 0
-    float depth_jump_rel = 0.1f;      ///< depth edge when neighbouring depths differ by more than
-                                      ///< this share, (0,1]
-    float color_step_max = 0.0f;      ///< regions do not grow between neighbours whose RGB
-                                      ///< (0-255 each) differ by more than this Euclidean
-                                      ///< distance; 0 = geometry only, >= 0; docs/PIPELINE.md
-    bool eight_connected = false;     ///< region growing over 8 neighbours instead of 4
+    float plane_dist_rel = 0.002f;  ///< depth edge when either of two neighbours is further than
+                                    ///< this times z^2 (z in metres) from the other's tangent
+                                    ///< plane, 1/m, > 0
+    float depth_jump_rel = 0.1f;    ///< depth edge when neighbouring depths differ by more than
+                                    ///< this share, (0,1]
+    /// A colour step lies between neighbours whose RGB (0-255 each) differ by more than this
+    /// Euclidean distance; 0 = geometry only, >= 0; docs/PIPELINE.md, "Colour parts"
+    float color_step_max = 30.0f;
+    /// With color_step_max > 0 and this > 0, colour splits whole regions instead of cutting
+    /// between pixels: a geometric region is divided only into colour parts of at least this
+    /// many working pixels whose mean colours differ by at least color_part_mean_min; smaller
+    /// colour pieces (texture, noise, shading) go back to the nearest such part. 0 = every
+    /// colour step stops region growing (the "Colour steps" option), >= 0
+    int color_part_px_min = 100;
+    float color_part_mean_min = 20.0f;  ///< RGB distance between two parts' mean colours, >= 0
+    bool eight_connected = false;       ///< region growing over 8 neighbours instead of 4
     int min_region_px = 30;           ///< smaller regions are unlabelled (0), working pixels, >= 1
     int edge_fill_iterations = 2;     ///< edge pixels join the best adjacent region this many
                                       ///< pixels deep, >= 0

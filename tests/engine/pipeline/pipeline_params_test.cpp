@@ -39,6 +39,8 @@ PipelineParams Changed() {
     s.edge_fill_iterations = 3;
     s.edge_fill_on_plane = true;
     s.color_step_max = 42.0f;
+    s.color_part_px_min = 77;
+    s.color_part_mean_min = 12.5f;
     auto& f = p.recon.fusion;
     f.index_map_scale = 2;
     f.assoc_depth_rel = 0.04f;
@@ -96,6 +98,8 @@ TEST(PipelineParamsTest, JsonRoundTripKeepsEveryMember) {
     EXPECT_EQ(b.segmentation.edge_fill_iterations, a.segmentation.edge_fill_iterations);
     EXPECT_EQ(b.segmentation.edge_fill_on_plane, a.segmentation.edge_fill_on_plane);
     EXPECT_EQ(b.segmentation.color_step_max, a.segmentation.color_step_max);
+    EXPECT_EQ(b.segmentation.color_part_px_min, a.segmentation.color_part_px_min);
+    EXPECT_EQ(b.segmentation.color_part_mean_min, a.segmentation.color_part_mean_min);
     EXPECT_EQ(b.fusion.index_map_scale, a.fusion.index_map_scale);
     EXPECT_EQ(b.fusion.assoc_depth_rel, a.fusion.assoc_depth_rel);
     EXPECT_EQ(b.fusion.assoc_depth_abs_m, a.fusion.assoc_depth_abs_m);

@@ -1,6 +1,6 @@
 // Edge filling of the frame segmentation on hand-made geometry: a wall facing the camera with a
 // small box in front of it, too small to be a region of its own. And colour steps: a window
-// flush in a shaded, speckled wall.
+// flush in a shaded, speckled wall, and colour parts: the same wall crossed by a dark line.
 #include "engine/recon/frame_segmenter.h"
 
 #include <gtest/gtest.h>
@@ -96,7 +96,7 @@ FrameGeometry FlatWallWithWindow() {
 
 TEST(FrameSegmenterTest, GeometryAloneKeepsAFlushWindowInItsWall) {
     SegmentationParams params;
-    ASSERT_EQ(params.color_step_max, 0.0f);  // the default (docs/PIPELINE.md says why)
+    params.color_step_max = 0.0f;  // colour off
     FrameSegmenter segmenter(params);
     Image<int> labels;
     ASSERT_EQ(segmenter.Segment(FlatWallWithWindow(), &labels), 1);
@@ -106,6 +106,7 @@ TEST(FrameSegmenterTest, GeometryAloneKeepsAFlushWindowInItsWall) {
 TEST(FrameSegmenterTest, AColourStepCutsOnlyWhereItClosesAContour) {
     SegmentationParams params;
     params.color_step_max = 30.0f;
+    params.color_part_px_min = 0;  // every step cuts
     FrameSegmenter segmenter(params);
     Image<int> labels;
     // Wall and window; the scratch (8 pixels) is below min_region_px and stays unlabelled.
@@ -124,6 +125,76 @@ TEST(FrameSegmenterTest, AColourStepCutsOnlyWhereItClosesAContour) {
     EXPECT_EQ(LabelAt(labels, 4, 5), wall);
     EXPECT_EQ(LabelAt(labels, 3, 5), 0);
     EXPECT_EQ(segmenter.edges().data()[8 * kSize + 8], 0);
+}
+
+// A flat wall at z = 2 m (1 level of shading per 2 pixels) with a flush window (x, y in 8..17), a
+// dark line from top to bottom at x = 4 and three white specks: the line closes a contour, as
+// wood grain or a printed pattern does, although both sides are the same surface and colour.
+FrameGeometry WallWithWindowLineAndSpecks() {
+    FrameGeometry g = FlatWallWithWindow();
+    for (int y = 0; y < kSize; ++y) {
+        for (int x = 0; x < kSize; ++x) {
+            Rgb8& c = g.color.data()[static_cast<std::size_t>(y) * kSize + x];
+            const auto shade = static_cast<std::uint8_t>(150 + x / 2);
+            c = {shade, shade, static_cast<std::uint8_t>(shade - 10)};
+            if (x >= 8 && x <= 17 && y >= 8 && y <= 17) c = {90, 110, 140};
+            if (x == 4) c = {40, 40, 40};
+        }
+    }
+    for (const auto& [x, y] : {std::pair{6, 3}, std::pair{20, 20}, std::pair{15, 2}}) {
+        g.color.data()[static_cast<std::size_t>(y) * kSize + x] = {255, 255, 255};
+    }
+    return g;
+}
+
+TEST(FrameSegmenterTest, PixelColourStepsCutASurfaceAlongEveryClosedContour) {
+    SegmentationParams params;
+    params.color_step_max = 30.0f;
+    params.color_part_px_min = 0;  // every step cuts
+    FrameSegmenter segmenter(params);
+    Image<int> labels;
+    EXPECT_EQ(segmenter.Segment(WallWithWindowLineAndSpecks(), &labels), 3);
+    EXPECT_NE(LabelAt(labels, 1, 1), LabelAt(labels, 20, 1));  // the line splits the wall
+    EXPECT_EQ(LabelAt(labels, 4, 5), 0);                       // 24 pixels, under min_region_px
+    EXPECT_EQ(LabelAt(labels, 20, 20), 0);                     // a speck
+}
+
+TEST(FrameSegmenterTest, ColourPartsSplitOffTheWindowButKeepTheWallWhole) {
+    SegmentationParams params;
+    ASSERT_EQ(params.color_step_max, 30.0f);  // the defaults (docs/PIPELINE.md, "Colour parts")
+    ASSERT_EQ(params.color_part_px_min, 100);
+    ASSERT_EQ(params.color_part_mean_min, 20.0f);
+    params.color_part_px_min = 40;  // the test image is 24x24
+    FrameSegmenter segmenter(params);
+    Image<int> labels;
+    ASSERT_EQ(segmenter.Segment(WallWithWindowLineAndSpecks(), &labels), 2);
+    const int wall = LabelAt(labels, 20, 1);
+    const int window = LabelAt(labels, 12, 12);
+    ASSERT_GT(wall, 0);
+    ASSERT_GT(window, 0);
+    EXPECT_NE(wall, window);
+    EXPECT_EQ(LabelAt(labels, 8, 17), window);
+    // Both sides of the line have about the same mean colour: one part group, one region. The
+    // line and the specks go back to the nearest part, so no pixel is left unlabelled.
+    EXPECT_EQ(LabelAt(labels, 1, 1), wall);
+    EXPECT_EQ(LabelAt(labels, 4, 5), wall);
+    EXPECT_EQ(LabelAt(labels, 20, 20), wall);
+    EXPECT_EQ(LabelAt(labels, 6, 3), wall);
+    int unlabelled = 0;
+    for (const int l : labels.pixels()) unlabelled += l == 0;
+    EXPECT_EQ(unlabelled, 0);
+    EXPECT_EQ(segmenter.region_sizes()[static_cast<std::size_t>(window)], 100);
+}
+
+TEST(FrameSegmenterTest, ColourPartsOfDifferentColoursAreNotJoinedBelowTheMeanContrast) {
+    SegmentationParams params;
+    params.color_step_max = 30.0f;
+    params.color_part_px_min = 40;
+    params.color_part_mean_min = 250.0f;  // the window's mean is within this of the wall's
+    FrameSegmenter segmenter(params);
+    Image<int> labels;
+    ASSERT_EQ(segmenter.Segment(WallWithWindowLineAndSpecks(), &labels), 1);
+    EXPECT_EQ(LabelAt(labels, 12, 12), LabelAt(labels, 1, 1));
 }
 
 }  // namespace
