@@ -141,6 +141,12 @@ void PrintGraphMetrics(const std::string& mode, const eval::GraphMetrics& m) {
         mode, m.scenes, m.nodes, m.predicate_pairs, Pct(m.object_r1), Pct(m.object_r3),
         Pct(m.predicate_r1), Pct(m.predicate_r2), Pct(m.relationship_r1), Pct(m.relationship_r3),
         Pct(m.segment_miou), Pct(m.miou), m.pq, m.sq, m.rq);
+    if (m.pq_nn >= 0) {
+        std::cout << fmt::format(
+            "  nearest-neighbour mapping (small segments take the nearest prediction):  PQ {:.1f}  "
+            "SQ {:.1f}  RQ {:.1f}\n",
+            m.pq_nn, m.sq_nn, m.rq_nn);
+    }
     std::cout << "  per class: IoU (segments / surfels), panoptic PQ / SQ / RQ and matches\n";
     const auto num = [](double v) { return v < 0 ? std::string("-") : fmt::format("{:.1f}", v); };
     for (int k = 0; k < io::kNumClasses; ++k) {
@@ -256,6 +262,7 @@ int RunGraphEval(const EvalArgs& args) {
             {"edge_keep", args.edge_keep},
             {"instance_rule", graph::InstanceRuleName(args.metric.instance_rule)},
             {"same_part_threshold", args.metric.same_part_threshold},
+            {"pq_nn_radius_m", args.metric.pq_nn_radius_m},
             {"modes", modes},
             {"scenes", scores.per_scene}};
         io::WriteFileAtomic(args.json_path, j.dump(2) + "\n");
@@ -315,6 +322,11 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
            "of same part that a join needs (default 0.5)")
         ->check(CLI::Range(0.0, 1.0));
     AddInstanceOption(*cmd, args->metric.instance_rule);
+    cmd->add_option("--pq-nn-radius", args->metric.pq_nn_radius_m,
+                    "nearest-neighbour panoptic figures: surfels of segments without a prediction "
+                    "take the nearest predicted surfel's within this many metres (default 0.1; "
+                    "0: off)")
+        ->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--modes", args->modes,
                     "modes to score: full incremental incremental_no_fusion "
                     "incremental_no_same_part oracle (default: the first three; oracle: ground-"

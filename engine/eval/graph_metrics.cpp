@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/eval/point_grid.h"
 #include "engine/graph/instances.h"
 
 namespace sgf::eval {
@@ -32,9 +33,14 @@ int RankOf(const float* row, int n, int k) {
 
 bool IsStuff(int c) { return c == io::kWallClass || c == io::kFloorClass; }
 
+struct PanopticSums {
+    std::array<double, io::kNumClasses>* iou;
+    std::array<std::int64_t, io::kNumClasses>*tp, *fp, *fn;
+};
+
 void Panoptic(const std::vector<int>& gt_class, const std::vector<std::int64_t>& gt_inst,
               const std::vector<int>& pr_class, const std::vector<std::int64_t>& pr_inst,
-              const GraphMetricParams& params, GraphMetricCounts* c) {
+              const GraphMetricParams& params, const PanopticSums& c) {
     // Surfels with ground truth only; stuff classes are one segment per class.
     using Key = std::pair<int, std::int64_t>;
     std::map<Key, std::int64_t> gt_area, pr_area;
@@ -56,14 +62,14 @@ void Panoptic(const std::vector<int>& gt_class, const std::vector<std::int64_t>&
         if (iou <= params.pq_match_iou) continue;  // > 0.5 makes the matching unique
         gt_matched[g] = pr_matched[p] = true;
         const auto k = static_cast<std::size_t>(g.first);
-        c->pq_iou[k] += iou;
-        ++c->pq_tp[k];
+        (*c.iou)[k] += iou;
+        ++(*c.tp)[k];
     }
     for (const auto& [g, n] : gt_area) {
-        if (!gt_matched[g]) ++c->pq_fn[static_cast<std::size_t>(g.first)];
+        if (!gt_matched[g]) ++(*c.fn)[static_cast<std::size_t>(g.first)];
     }
     for (const auto& [p, n] : pr_area) {
-        if (!pr_matched[p]) ++c->pq_fp[static_cast<std::size_t>(p.first)];
+        if (!pr_matched[p]) ++(*c.fp)[static_cast<std::size_t>(p.first)];
     }
 }
 
@@ -83,8 +89,11 @@ void GraphMetricCounts::Add(const GraphMetricCounts& o) {
         surfel_fn[k] += o.surfel_fn[k];
         pq_iou[k] += o.pq_iou[k], pq_tp[k] += o.pq_tp[k], pq_fp[k] += o.pq_fp[k];
         pq_fn[k] += o.pq_fn[k];
+        pq_nn_iou[k] += o.pq_nn_iou[k], pq_nn_tp[k] += o.pq_nn_tp[k];
+        pq_nn_fp[k] += o.pq_nn_fp[k], pq_nn_fn[k] += o.pq_nn_fn[k];
     }
     scenes += o.scenes;
+    nn_scenes += o.nn_scenes;
 }
 
 GraphMetricCounts ScoreGraph(const GraphSample& s, const gnn::Prediction& p,
@@ -171,7 +180,37 @@ GraphMetricCounts ScoreGraph(const GraphSample& s, const gnn::Prediction& p,
             if (pr_class[i] >= 0) ++c.surfel_fp[static_cast<std::size_t>(pr_class[i])];
         }
     }
-    Panoptic(gt_class, gt_inst, pr_class, pr_inst, params, &c);
+    Panoptic(gt_class, gt_inst, pr_class, pr_inst, params,
+             {&c.pq_iou, &c.pq_tp, &c.pq_fp, &c.pq_fn});
+    // Nearest-neighbour mapping: surfels of segments without a prediction (too small to be
+    // nodes) take the class and instance of the nearest predicted surfel within the radius.
+    if (params.pq_nn_radius_m > 0.0f && s.surfel_position.size() == 3 * n) {
+        const auto position = [&](std::size_t i) {
+            return Eigen::Vector3f(s.surfel_position[3 * i], s.surfel_position[3 * i + 1],
+                                   s.surfel_position[3 * i + 2]);
+        };
+        std::vector<Eigen::Vector3f> predicted;
+        std::vector<std::size_t> predicted_index;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (pr_class[i] < 0) continue;
+            predicted.push_back(position(i));
+            predicted_index.push_back(i);
+        }
+        std::vector<int> nn_class = pr_class;
+        std::vector<std::int64_t> nn_inst = pr_inst;
+        const PointGrid grid(predicted, params.pq_nn_radius_m);
+        for (std::size_t i = 0; i < n; ++i) {
+            if (pr_class[i] >= 0) continue;
+            const long long j = grid.Nearest(position(i), params.pq_nn_radius_m);
+            if (j < 0) continue;
+            const std::size_t from = predicted_index[static_cast<std::size_t>(j)];
+            nn_class[i] = pr_class[from];
+            nn_inst[i] = pr_inst[from];
+        }
+        Panoptic(gt_class, gt_inst, nn_class, nn_inst, params,
+                 {&c.pq_nn_iou, &c.pq_nn_tp, &c.pq_nn_fp, &c.pq_nn_fn});
+        c.nn_scenes = 1;
+    }
     return c;
 }
 
@@ -217,6 +256,21 @@ GraphMetrics Finish(const GraphMetricCounts& c) {
             rq_sum += m.class_rq[u];
             ++pq_n;
         }
+    }
+    if (c.nn_scenes > 0) {
+        double nn_pq = 0, nn_sq = 0, nn_rq = 0;
+        int nn_n = 0;
+        for (std::size_t u = 0; u < static_cast<std::size_t>(io::kNumClasses); ++u) {
+            const double denom = c.pq_nn_tp[u] + 0.5 * c.pq_nn_fp[u] + 0.5 * c.pq_nn_fn[u];
+            if (denom <= 0) continue;
+            nn_pq += 100.0 * c.pq_nn_iou[u] / denom;
+            nn_sq += c.pq_nn_tp[u] > 0 ? 100.0 * c.pq_nn_iou[u] / c.pq_nn_tp[u] : 0.0;
+            nn_rq += 100.0 * c.pq_nn_tp[u] / denom;
+            ++nn_n;
+        }
+        m.pq_nn = nn_n ? nn_pq / nn_n : 0.0;
+        m.sq_nn = nn_n ? nn_sq / nn_n : 0.0;
+        m.rq_nn = nn_n ? nn_rq / nn_n : 0.0;
     }
     m.segment_miou = seg_n ? seg_sum / seg_n : 0.0;
     m.miou = surf_n ? surf_sum / surf_n : 0.0;
@@ -295,6 +349,9 @@ std::string GraphMetricsJson(const GraphMetrics& m) {
                               {"pq", m.pq},
                               {"sq", m.sq},
                               {"rq", m.rq},
+                              {"pq_nn", m.pq_nn},
+                              {"sq_nn", m.sq_nn},
+                              {"rq_nn", m.rq_nn},
                               {"segment_iou", seg},
                               {"surfel_iou", surf},
                               {"panoptic_class", panoptic},

@@ -20,6 +20,9 @@ struct GraphMetricParams {
     float same_part_threshold = 0.5f;  ///< instances: same part edges at least this probable
     graph::InstanceRule instance_rule = graph::InstanceRule::kAverageLinkage;  ///< how they join
     float pq_match_iou = 0.5f;  ///< panoptic match threshold (unique matching)
+    /// The nearest-neighbour panoptic figures (the paper's "NN mapping"): a surfel whose segment
+    /// has no prediction takes that of the nearest predicted surfel within this radius. 0 = off
+    float pq_nn_radius_m = 0.1f;
 };
 
 /// Counters over one or more scenes; Finish() turns them into the reported figures.
@@ -32,9 +35,11 @@ struct GraphMetricCounts {
         std::vector<std::vector<double>>(io::kNumClasses, std::vector<double>(io::kNumClasses, 0));
     /// Surfel-level semantic counts per class.
     std::array<std::int64_t, io::kNumClasses> surfel_tp{}, surfel_fp{}, surfel_fn{};
-    /// Panoptic sums per class.
-    std::array<double, io::kNumClasses> pq_iou{};
+    /// Panoptic sums per class; pq_nn_*: the same with nearest-neighbour mapping.
+    std::array<double, io::kNumClasses> pq_iou{}, pq_nn_iou{};
     std::array<std::int64_t, io::kNumClasses> pq_tp{}, pq_fp{}, pq_fn{};
+    std::array<std::int64_t, io::kNumClasses> pq_nn_tp{}, pq_nn_fp{}, pq_nn_fn{};
+    int nn_scenes = 0;  ///< scenes whose surfel positions allowed the nearest-neighbour figures
     int scenes = 0;
 
     void Add(const GraphMetricCounts& o);
@@ -48,6 +53,9 @@ struct GraphMetrics {
     double segment_miou = 0;  ///< mean over classes of segment-level IoU
     double miou = 0;          ///< semantic mIoU on surfels
     double pq = 0, sq = 0, rq = 0;
+    /// PQ / SQ / RQ with surfels of unpredicted segments mapped to the nearest predicted surfel
+    /// (GraphMetricParams::pq_nn_radius_m); -1 when no scene had surfel positions.
+    double pq_nn = -1, sq_nn = -1, rq_nn = -1;
     std::array<double, io::kNumClasses> class_iou{};   ///< segment level, -1 when absent
     std::array<double, io::kNumClasses> surfel_iou{};  ///< surfel level, -1 when absent
     /// Panoptic figures per class (percent, -1 when the class has no instance on either side)

@@ -13,7 +13,7 @@
 namespace sgf::graph {
 namespace {
 
-constexpr char kMagic[8] = {'S', 'G', 'F', 'G', 'R', 'P', 'H', '2'};
+constexpr char kMagic[8] = {'S', 'G', 'F', 'G', 'R', 'P', 'H', '3'};
 
 // ---------------------------------------------------------------------------------------------
 // Little-endian byte writer and bounds-checked reader.
@@ -237,6 +237,7 @@ void WriteGraphSamples(const std::string& path, const std::vector<GraphSample>& 
         w.Raw(g.edge_predicates.data(), g.edge_predicates.size());
         WriteFloats(w, g.surfel_segment);
         WriteFloats(w, g.surfel_instance);
+        WriteFloats(w, g.surfel_position);
         WriteFloats(w, g.instance_class);
     }
     io::WriteFileAtomic(path, w.bytes());
@@ -270,6 +271,7 @@ std::vector<GraphSample> ReadGraphSamples(const std::string& path) {
         r.Raw(g.edge_predicates.data(), g.edge_predicates.size());
         g.surfel_segment = ReadFloats<std::int32_t>(r);
         g.surfel_instance = ReadFloats<std::uint32_t>(r);
+        g.surfel_position = ReadFloats<float>(r);
         g.instance_class = ReadFloats<int>(r);
 
         const std::size_t n = g.node_ids.size(), e = g.edge_from.size();
@@ -280,7 +282,8 @@ std::vector<GraphSample> ReadGraphSamples(const std::string& path) {
             g.edge_descriptor.size() == e * kEdgeDescriptorSize &&
             (g.node_class.empty() || (g.node_class.size() == n && g.node_instance.size() == n &&
                                       g.edge_predicates.size() == e * io::kNumPredicates)) &&
-            g.surfel_segment.size() == g.surfel_instance.size();
+            g.surfel_segment.size() == g.surfel_instance.size() &&
+            (g.surfel_position.empty() || g.surfel_position.size() == 3 * g.surfel_segment.size());
         if (!consistent) r.Fail("inconsistent sizes in graph '" + g.scan_id + "'");
         for (std::size_t k = 0; k < e; ++k) {
             if (g.edge_from[k] < 0 || g.edge_to[k] < 0 ||

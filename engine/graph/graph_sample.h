@@ -45,7 +45,9 @@ struct GraphSample {
     // and panoptic quality). Empty when not recorded.
     std::vector<std::int32_t> surfel_segment;    ///< segment label of each stable surfel
     std::vector<std::uint32_t> surfel_instance;  ///< its GT instance, 0 when off the GT surface
-    std::vector<int> instance_class;             ///< class id by GT instance id (0: unused)
+    std::vector<float> surfel_position;  ///< 3 per surfel (world, metres), or empty (then the
+                                         ///< nearest-neighbour panoptic figures are not scored)
+    std::vector<int> instance_class;     ///< class id by GT instance id (0: unused)
 
     std::size_t nodes() const { return node_ids.size(); }
     std::size_t edges() const { return edge_from.size(); }

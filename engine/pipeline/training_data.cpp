@@ -23,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Bump when extraction or labelling changes (segmentation changes bump recon::kInSegVersion).
-constexpr int kExtractVersion = 2;
+constexpr int kExtractVersion = 3;
 
 std::string CacheKey(const PipelineParams& params, const ExtractParams& extract,
                      const std::string& scene_json) {
@@ -55,6 +55,11 @@ void LabelSample(const recon::SurfelMap& map, const eval::GtSurface& gt,
                            sample);
     sample->surfel_segment.assign(segment.begin(), segment.end());
     sample->surfel_instance = instance;
+    sample->surfel_position.clear();
+    sample->surfel_position.reserve(3 * positions.size());
+    for (const Eigen::Vector3f& p : positions) {
+        sample->surfel_position.insert(sample->surfel_position.end(), {p.x(), p.y(), p.z()});
+    }
     sample->instance_class = gt.instance_class;
 }
 

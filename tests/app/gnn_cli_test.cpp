@@ -190,13 +190,18 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     EXPECT_NEAR(class_pq_sum / static_cast<double>(full.at("panoptic_class").size()),
                 full.at("pq").get<double>(), 1e-6);
     EXPECT_EQ(full.at("panoptic_class").at("floor").at("tp"), 2);
+    // Nearest-neighbour mapping is scored on fresh graphs (they carry surfel positions).
+    EXPECT_NEAR(j.at("pq_nn_radius_m").get<double>(), 0.1, 1e-6);
+    EXPECT_GE(full.at("pq_nn").get<double>(), 0.0);
+    EXPECT_LE(full.at("pq_nn").get<double>(), 100.0);
     // No same part edge can reach probability 1: every segment is its own instance, objects
     // made of several segments no longer match (the graphs come from the cache; measured PQ
     // 44.8 against 65.4). Under either instance rule; the JSON names the one used.
     const fs::path alone_json = dir / "alone.json";
     const Result alone =
         RunSgfusion("eval --data " + (dir / "data").string() +
-                    " --modes full,oracle --same-part-threshold 1 --instances components --json " +
+                    " --modes full,oracle --same-part-threshold 1 --instances components"
+                    " --pq-nn-radius 0 --json " +
                     alone_json.string());
     ASSERT_EQ(alone.status, 0) << alone.out;
     const nlohmann::json alone_all = ReadJson(alone_json);
@@ -206,6 +211,7 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     const nlohmann::json& a = alone_all.at("modes").at("full");
     EXPECT_EQ(a.at("object_r1"), full.at("object_r1"));
     EXPECT_LT(a.at("pq").get<double>(), full.at("pq").get<double>() - 5.0) << alone.out;
+    EXPECT_DOUBLE_EQ(a.at("pq_nn").get<double>(), -1.0);  // --pq-nn-radius 0: off
     // The oracle (ground-truth classes, same part at probability 1) on the same segments:
     // perfect recalls, and its instances beat every segment alone (measured PQ 75.7; the
     // network 65.4, every segment alone 44.8).

@@ -93,6 +93,46 @@ TEST(GraphMetricsTest, MissingSamePartSplitsTheInstance) {
     EXPECT_FALSE(j["panoptic_class"].contains("bed"));
 }
 
+// Scene() with surfel positions: node 0's surfels at x = 0..0.09 m, node 1's at 0.10..0.19 m
+// (1 cm apart), the floor's 3 m away. Then 25 chair surfels of a segment too small to be a
+// node, 3 mm apart from x = 0.20 m, and 5 more chair surfels 5 m away.
+graph::GraphSample SceneWithSmallSegments() {
+    graph::GraphSample g = Scene();
+    for (std::size_t i = 0; i < g.surfel_segment.size(); ++i) {
+        const float x = 0.01f * static_cast<float>(i);
+        g.surfel_position.insert(g.surfel_position.end(), {x, 0.0f, i < 20 ? 0.0f : -3.0f});
+    }
+    for (int k = 0; k < 30; ++k) {
+        g.surfel_segment.push_back(99);
+        g.surfel_instance.push_back(1);
+        const float x = k < 25 ? 0.2f + 0.003f * static_cast<float>(k) : 5.0f;
+        g.surfel_position.insert(g.surfel_position.end(), {x, 0.0f, 0.0f});
+    }
+    return g;
+}
+
+TEST(GraphMetricsTest, NearestNeighbourMappingGivesSmallSegmentsTheNearestPrediction) {
+    const graph::GraphSample g = SceneWithSmallSegments();
+    const GraphMetrics m = Finish(ScoreGraph(g, Perfect(g, 0.9f)));
+    // Strict: the predicted chair holds 20 of the chair's 50 surfels (IoU 0.4), no match.
+    EXPECT_NEAR(m.pq, 50.0, 1e-9);
+    // Mapped: the 25 near surfels join it (IoU 45 / 50); the 5 far ones stay unpredicted.
+    EXPECT_NEAR(m.pq_nn, 0.5 * (100.0 * 0.9 + 100.0), 1e-6);
+    EXPECT_NEAR(m.sq_nn, 0.5 * (90.0 + 100.0), 1e-6);
+    EXPECT_NEAR(m.rq_nn, 100.0, 1e-9);
+    const nlohmann::json j = nlohmann::json::parse(GraphMetricsJson(m));
+    EXPECT_NEAR(j["pq_nn"].get<double>(), 95.0, 1e-6);
+    // A radius that reaches nothing leaves the strict figures; 0 turns the mapping off.
+    GraphMetricParams tight;
+    tight.pq_nn_radius_m = 0.003f;
+    EXPECT_NEAR(Finish(ScoreGraph(g, Perfect(g, 0.9f), tight)).pq_nn, 50.0, 1e-9);
+    GraphMetricParams off;
+    off.pq_nn_radius_m = 0.0f;
+    EXPECT_DOUBLE_EQ(Finish(ScoreGraph(g, Perfect(g, 0.9f), off)).pq_nn, -1.0);
+    // Without surfel positions (graphs cached before they were recorded) it is not scored.
+    EXPECT_DOUBLE_EQ(Finish(ScoreGraph(Scene(), Perfect(Scene(), 0.9f))).pq_nn, -1.0);
+}
+
 TEST(GraphMetricsTest, WrongClassesLowerRecallAndIoU) {
     const graph::GraphSample g = Scene();
     gnn::Prediction p = Perfect(g, 0.9f);

@@ -31,6 +31,7 @@ TEST(GraphSampleCacheTest, RoundTripKeepsEveryField) {
     a.frame = 120;
     a.surfel_segment = {1, 1, 2, 5};
     a.surfel_instance = {3, 0, 3, 7};
+    a.surfel_position = {0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0, 3.5f};
     a.instance_class = {0, 4, 4, 1};
     GraphSample b = sgf::testing::ToyGraph(2, 4, 4);
     b.node_class.clear();  // unlabelled graphs are allowed
@@ -50,6 +51,7 @@ TEST(GraphSampleCacheTest, RoundTripKeepsEveryField) {
     EXPECT_EQ(back[0].node_class, a.node_class);
     EXPECT_EQ(back[0].edge_predicates, a.edge_predicates);
     EXPECT_EQ(back[0].surfel_instance, a.surfel_instance);
+    EXPECT_EQ(back[0].surfel_position, a.surfel_position);
     EXPECT_EQ(back[0].instance_class, a.instance_class);
     EXPECT_FALSE(back[1].labelled());
     EXPECT_EQ(back[1].nodes(), 2u);
@@ -68,6 +70,18 @@ TEST(GraphSampleCacheTest, DamagedFilesAreNamed) {
     sgf::test::WriteText(path, "not a cache at all, just text");
     EXPECT_NE(ErrorOf(path).find("not a graph cache"), std::string::npos);
     EXPECT_NE(ErrorOf((dir / "missing").string()).find("cannot open"), std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST(GraphSampleCacheTest, SurfelPositionsMustMatchTheSurfels) {
+    const fs::path dir = sgf::testing::FreshTempDir("graph-cache", "positions");
+    const std::string path = (dir / "x.graphs").string();
+    GraphSample g = sgf::testing::ToyGraph(3, 8, 1);
+    g.surfel_segment = {1, 2};
+    g.surfel_instance = {1, 1};
+    g.surfel_position = {0, 0, 0, 1, 1};  // 5 numbers for 2 surfels
+    WriteGraphSamples(path, {g});
+    EXPECT_NE(ErrorOf(path).find("inconsistent sizes"), std::string::npos) << ErrorOf(path);
     fs::remove_all(dir);
 }
 
