@@ -159,6 +159,10 @@ TEST(PipelineParamsTest, UnknownKeysAndOutOfRangeValuesAreNamed) {
               "recon.segmentation.min_region_px must be at least 1, not 0");
     EXPECT_EQ(ErrorOf(R"({"recon": {"segmentation": {"color_step_max": -5}}})"),
               "recon.segmentation.color_step_max must be at least 0, not -5");
+    EXPECT_EQ(ErrorOf(R"({"recon": {"segmentation": {"color_part_px_min": -1}}})"),
+              "recon.segmentation.color_part_px_min must be at least 0, not -1");
+    EXPECT_EQ(ErrorOf(R"({"recon": {"segmentation": {"color_part_mean_min": -2}}})"),
+              "recon.segmentation.color_part_mean_min must be at least 0, not -2");
     EXPECT_EQ(ErrorOf(R"({"recon": {"pyramid": {"working_level": 9}}})"),
               "recon.pyramid.working_level must be in [0, 5], not 9");
     EXPECT_EQ(ErrorOf(R"({"recon": {"fusion": {"assoc_depth_rel": 0}}})"),
