@@ -33,6 +33,18 @@ int RankOf(const float* row, int n, int k) {
 
 bool IsStuff(int c) { return c == io::kWallClass || c == io::kFloorClass; }
 
+/// PQ, SQ and RQ (percent) of one class from its panoptic sums; false when the class has no
+/// instance on either side.
+bool ClassPanoptic(double iou, std::int64_t tp, std::int64_t fp, std::int64_t fn, double* pq,
+                   double* sq, double* rq) {
+    const double denom = static_cast<double>(tp) + 0.5 * static_cast<double>(fp + fn);
+    if (denom <= 0) return false;
+    *pq = 100.0 * iou / denom;
+    *sq = tp > 0 ? 100.0 * iou / static_cast<double>(tp) : 0.0;
+    *rq = 100.0 * static_cast<double>(tp) / denom;
+    return true;
+}
+
 struct PanopticSums {
     std::array<double, io::kNumClasses>* iou;
     std::array<std::int64_t, io::kNumClasses>*tp, *fp, *fn;
@@ -244,13 +256,10 @@ GraphMetrics Finish(const GraphMetricCounts& c) {
         const std::int64_t st = c.surfel_tp[u] + c.surfel_fp[u] + c.surfel_fn[u];
         m.surfel_iou[u] = st > 0 ? ratio(c.surfel_tp[u], st) : -1.0;
         if (st > 0) surf_sum += m.surfel_iou[u], ++surf_n;
-        const double denom = c.pq_tp[u] + 0.5 * c.pq_fp[u] + 0.5 * c.pq_fn[u];
         m.class_pq_tp[u] = c.pq_tp[u], m.class_pq_fp[u] = c.pq_fp[u], m.class_pq_fn[u] = c.pq_fn[u];
         m.class_pq[u] = m.class_sq[u] = m.class_rq[u] = -1.0;
-        if (denom > 0) {
-            m.class_pq[u] = 100.0 * c.pq_iou[u] / denom;
-            m.class_sq[u] = c.pq_tp[u] > 0 ? 100.0 * c.pq_iou[u] / c.pq_tp[u] : 0.0;
-            m.class_rq[u] = 100.0 * c.pq_tp[u] / denom;
+        if (ClassPanoptic(c.pq_iou[u], c.pq_tp[u], c.pq_fp[u], c.pq_fn[u], &m.class_pq[u],
+                          &m.class_sq[u], &m.class_rq[u])) {
             pq_sum += m.class_pq[u];
             sq_sum += m.class_sq[u];
             rq_sum += m.class_rq[u];
@@ -261,11 +270,11 @@ GraphMetrics Finish(const GraphMetricCounts& c) {
         double nn_pq = 0, nn_sq = 0, nn_rq = 0;
         int nn_n = 0;
         for (std::size_t u = 0; u < static_cast<std::size_t>(io::kNumClasses); ++u) {
-            const double denom = c.pq_nn_tp[u] + 0.5 * c.pq_nn_fp[u] + 0.5 * c.pq_nn_fn[u];
-            if (denom <= 0) continue;
-            nn_pq += 100.0 * c.pq_nn_iou[u] / denom;
-            nn_sq += c.pq_nn_tp[u] > 0 ? 100.0 * c.pq_nn_iou[u] / c.pq_nn_tp[u] : 0.0;
-            nn_rq += 100.0 * c.pq_nn_tp[u] / denom;
+            double pq = 0, sq = 0, rq = 0;
+            if (!ClassPanoptic(c.pq_nn_iou[u], c.pq_nn_tp[u], c.pq_nn_fp[u], c.pq_nn_fn[u], &pq,
+                               &sq, &rq))
+                continue;
+            nn_pq += pq, nn_sq += sq, nn_rq += rq;
             ++nn_n;
         }
         m.pq_nn = nn_n ? nn_pq / nn_n : 0.0;

@@ -175,6 +175,9 @@ int FrameSegmenter::SplitByColor(const FrameGeometry& g, Image<int>* labels, int
     std::vector<Piece> pieces;
     for (int seed = 0; seed < w * h; ++seed) {
         if (lab[seed] == 0 || piece_[static_cast<std::size_t>(seed)] >= 0) continue;
+        // A region under two parts' size cannot split; its pixels need no pieces.
+        if (region_sizes_[static_cast<std::size_t>(lab[seed])] < 2 * params_.color_part_px_min)
+            continue;
         const int id = static_cast<int>(pieces.size());
         Piece pc;
         pc.region = lab[seed];
