@@ -23,6 +23,34 @@ int ColorMax2(float color_step_max) {
     return std::max(1, static_cast<int>(std::floor(color_step_max * color_step_max)));
 }
 
+// Depth-first flood fill from `seed` over the n neighbours (dx, dy) of a w x h image: marks
+// every pixel it reaches with `id` in `mark`, calls visit(p) once for each, and steps from p to
+// a neighbour q when joins(p, q). Returns the number of pixels reached.
+template <typename Joins, typename Visit>
+int FloodFill(int seed, int w, int h, int n, const int* dx, const int* dy, int id, int* mark,
+              std::vector<int>& stack, Joins&& joins, Visit&& visit) {
+    int size = 0;
+    stack.clear();
+    stack.push_back(seed);
+    mark[seed] = id;
+    while (!stack.empty()) {
+        const int p = stack.back();
+        stack.pop_back();
+        ++size;
+        visit(p);
+        const int px = p % w, py = p / w;
+        for (int k = 0; k < n; ++k) {
+            const int qx = px + dx[k], qy = py + dy[k];
+            if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+            const int q = qy * w + qx;
+            if (!joins(p, q)) continue;
+            mark[q] = id;
+            stack.push_back(q);
+        }
+    }
+    return size;
+}
+
 }  // namespace
 
 int FrameSegmenter::Segment(const FrameGeometry& g, Image<int>* labels) {
@@ -114,28 +142,14 @@ int FrameSegmenter::GrowRegions(const FrameGeometry& g, Image<int>* labels) {
     const Rgb8* color = g.color.data();
     const bool has_color = g.color.width() == w && g.color.height() == h;
     const int color_max2 = has_color && !ColorParts() ? ColorMax2(params_.color_step_max) : 0;
+    const auto joins = [&](int p, int q) {
+        if (edge[q] || lab[q] != 0) return false;
+        return color_max2 == 0 || ColorDistance2(color[p], color[q]) <= color_max2;
+    };
     for (int seed = 0; seed < w * h; ++seed) {
         if (edge[seed] || lab[seed] != 0) continue;
-        int size = 0;
-        stack_.clear();
-        stack_.push_back(seed);
-        lab[seed] = next;
-        while (!stack_.empty()) {
-            const int p = stack_.back();
-            stack_.pop_back();
-            ++size;
-            const int px = p % w, py = p / w;
-            for (int k = 0; k < nn; ++k) {
-                const int qx = px + ddx[k], qy = py + ddy[k];
-                if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-                const int q = qy * w + qx;
-                if (edge[q] || lab[q] != 0) continue;
-                if (color_max2 > 0 && ColorDistance2(color[p], color[q]) > color_max2) continue;
-                lab[q] = next;
-                stack_.push_back(q);
-            }
-        }
-        region_sizes_.push_back(size);
+        region_sizes_.push_back(
+            FloodFill(seed, w, h, nn, ddx, ddy, next, lab, stack_, joins, [](int) {}));
         ++next;
     }
     // Relabel: small regions become 0, the others 1..N in order of discovery.
@@ -178,28 +192,17 @@ int FrameSegmenter::SplitByColor(const FrameGeometry& g, Image<int>* labels, int
         // A region under two parts' size cannot split; its pixels need no pieces.
         if (region_sizes_[static_cast<std::size_t>(lab[seed])] < 2 * params_.color_part_px_min)
             continue;
-        const int id = static_cast<int>(pieces.size());
         Piece pc;
         pc.region = lab[seed];
-        stack_.clear();
-        stack_.push_back(seed);
-        piece_[static_cast<std::size_t>(seed)] = id;
-        while (!stack_.empty()) {
-            const int p = stack_.back();
-            stack_.pop_back();
-            ++pc.size;
+        const auto joins = [&](int p, int q) {
+            return lab[q] == pc.region && piece_[static_cast<std::size_t>(q)] < 0 &&
+                   ColorDistance2(color[p], color[q]) <= color_max2;
+        };
+        const auto add_colour = [&](int p) {
             pc.r += color[p].r, pc.g += color[p].g, pc.b += color[p].b;
-            const int px = p % w, py = p / w;
-            for (int k = 0; k < 4; ++k) {
-                const int qx = px + kDx4[k], qy = py + kDy4[k];
-                if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-                const int q = qy * w + qx;
-                if (lab[q] != pc.region || piece_[static_cast<std::size_t>(q)] >= 0) continue;
-                if (ColorDistance2(color[p], color[q]) > color_max2) continue;
-                piece_[static_cast<std::size_t>(q)] = id;
-                stack_.push_back(q);
-            }
-        }
+        };
+        pc.size = FloodFill(seed, w, h, 4, kDx4, kDy4, static_cast<int>(pieces.size()),
+                            piece_.data(), stack_, joins, add_colour);
         pieces.push_back(pc);
     }
     // Parts, largest first, grouped per region by mean colour.
