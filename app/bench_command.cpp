@@ -48,6 +48,9 @@ struct GnnBench {
     std::vector<double> compared_update_ms;  // the incremental update of those
     // Multiply-adds of the network's matrix products of the same pairs (UpdateStats)
     std::vector<double> full_products, compared_update_products;
+    // Taking the fused predictions with label completion (PipelineRunner::Predictions) after
+    // each update, as the viewer does
+    std::vector<double> predictions_ms;
     int thread_frames = 0;
     double thread_wall_s = 0.0;
     std::size_t thread_updates = 0;
@@ -184,6 +187,8 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         {"full_vs_update_products_median", pipeline::Quantile(products_saved.ratio, 0.5)},
         {"full_vs_update_products_steady_median", pipeline::Quantile(products_saved.steady, 0.5)},
         {"per_update", table},
+        {"predictions_median_ms", pipeline::Quantile(g.predictions_ms, 0.5)},
+        {"predictions_p95_ms", pipeline::Quantile(g.predictions_ms, 0.95)},
         {"fed_unchanged_mean", Mean(unchanged)},
         {"thread",
          {{"frames", g.thread_frames},
@@ -201,6 +206,8 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         " steady state {:.1f}x; in total {:.1f}x, steady state {:.1f}x)\n"
         "  matrix products      update mean {:.1f} M multiply-adds, full recompute mean {:.1f} M"
         " (full / incremental median {:.1f}x, steady state {:.1f}x)\n"
+        "  predictions taken    median {:.2f} ms, p95 {:.2f} ms (fused state and label completion,"
+        " after each update)\n"
         "end to end with the GNN thread: {:.1f} fps ({} frames in {:.1f} s, {} updates)\n",
         g.updates.size(), pipeline::Quantile(nodes, 0.5), pipeline::Quantile(edges, 0.5),
         "per update", "computed", "ms (mean)", rows, Mean(unchanged),
@@ -209,8 +216,9 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         pipeline::Quantile(timed.ratio, 0.5), pipeline::Quantile(timed.steady, 0.5), timed.total,
         timed.steady_total, 1e-6 * Mean(products), 1e-6 * Mean(g.full_products),
         pipeline::Quantile(products_saved.ratio, 0.5),
-        pipeline::Quantile(products_saved.steady, 0.5), thread_fps, g.thread_frames,
-        g.thread_wall_s, g.thread_updates);
+        pipeline::Quantile(products_saved.steady, 0.5), pipeline::Quantile(g.predictions_ms, 0.5),
+        pipeline::Quantile(g.predictions_ms, 0.95), thread_fps, g.thread_frames, g.thread_wall_s,
+        g.thread_updates);
 }
 
 /// Prediction time over the sequence (the paper's runtime figure).
@@ -317,6 +325,11 @@ int RunBench(const BenchArgs& args) {
     const auto compare = [&](pipeline::PipelineRunner& r) {
         if (!gnn_bench || r.updates().size() == seen) return;
         seen = r.updates().size();
+        const auto taken = std::chrono::steady_clock::now();
+        const pipeline::GraphPredictions predictions = r.Predictions();
+        gnn_bench->predictions_ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - taken)
+                .count());
         if ((seen - 1) % static_cast<std::size_t>(args.full_every) != 0) return;
         const gnn::UpdateStats full = r.RecomputeCached().stats;
         const gnn::UpdateStats& update = r.updates().back().stats;

@@ -64,6 +64,8 @@ CLI::Option* AddFusionOptions(CLI::App& command, FusionOptions& options);
 
 /// Adds --instances average|components (how `same part` edges join segments into instances).
 CLI::Option* AddInstanceOption(CLI::App& command, graph::InstanceRule& rule);
+/// --completion-radius M (label completion of segments the network did not see).
+CLI::Option* AddCompletionOption(CLI::App& command, float& radius_m);
 
 /// Adds the options every sequence-reading command shares (stride, range, depth limits).
 void AddSourceOptions(CLI::App& command, io::SourceOptions& options);

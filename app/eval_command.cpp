@@ -141,9 +141,13 @@ void PrintGraphMetrics(const std::string& mode, const eval::GraphMetrics& m) {
         mode, m.scenes, m.nodes, m.predicate_pairs, Pct(m.object_r1), Pct(m.object_r3),
         Pct(m.predicate_r1), Pct(m.predicate_r2), Pct(m.relationship_r1), Pct(m.relationship_r3),
         Pct(m.segment_miou), Pct(m.miou), m.pq, m.sq, m.rq);
+    std::cout << fmt::format(
+        "  network's segments only (no completion):  surfel mIoU {}   PQ {:.1f}  SQ {:.1f}  RQ "
+        "{:.1f}\n",
+        Pct(m.miou_network), m.pq_network, m.sq_network, m.rq_network);
     if (m.pq_nn >= 0) {
         std::cout << fmt::format(
-            "  nearest-neighbour mapping (small segments take the nearest prediction):  PQ {:.1f}  "
+            "  nearest-neighbour mapping (unlabelled surfels take the nearest label):  PQ {:.1f}  "
             "SQ {:.1f}  RQ {:.1f}\n",
             m.pq_nn, m.sq_nn, m.rq_nn);
     }
@@ -201,6 +205,7 @@ void ScoreScene(const EvalArgs& args, const std::string& scene, const gnn::Model
         online.fusion.enabled = fusion;
         args.fusion.ApplyTo(&online.fusion);
         online.instance_rule = args.metric.instance_rule;
+        online.completion_radius_m = args.metric.completion_radius_m;
         const pipeline::OnlineSceneResult r =
             pipeline::RunOnlineScene(scene, args.params, model, online);
         if (want(mode)) add(mode, eval::ScoreGraph(r.sample, r.prediction, args.metric));
@@ -262,6 +267,7 @@ int RunGraphEval(const EvalArgs& args) {
             {"edge_keep", args.edge_keep},
             {"instance_rule", graph::InstanceRuleName(args.metric.instance_rule)},
             {"same_part_threshold", args.metric.same_part_threshold},
+            {"completion_radius_m", args.metric.completion_radius_m},
             {"pq_nn_radius_m", args.metric.pq_nn_radius_m},
             {"modes", modes},
             {"scenes", scores.per_scene}};
@@ -322,10 +328,11 @@ void RegisterEvalCommand(CLI::App& app, CommandRun& run) {
            "of same part that a join needs (default 0.5)")
         ->check(CLI::Range(0.0, 1.0));
     AddInstanceOption(*cmd, args->metric.instance_rule);
+    AddCompletionOption(*cmd, args->metric.completion_radius_m);
     cmd->add_option("--pq-nn-radius", args->metric.pq_nn_radius_m,
-                    "nearest-neighbour panoptic figures: surfels of segments without a prediction "
-                    "take the nearest predicted surfel's within this many metres (default 0.1; "
-                    "0: off)")
+                    "nearest-neighbour panoptic figures: surfels still unlabelled after "
+                    "completion take the nearest labelled surfel's label within this many metres "
+                    "(default 0.1; 0: off)")
         ->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--modes", args->modes,
                     "modes to score: full incremental incremental_no_fusion "

@@ -37,6 +37,7 @@ struct RunArgs {
     bool no_fusion = false;
     FusionOptions fusion;
     graph::InstanceRule instances = graph::InstanceRule::kAverageLinkage;
+    float completion_radius_m = pipeline::OnlineParams{}.completion_radius_m;
     bool history = false;
     int graph_every = 0;
     std::string frame_log;  // --frame-log CSV (app/frame_log.h)
@@ -85,6 +86,7 @@ int RunRun(const RunArgs& args) {
     online.fusion.enabled = !args.no_fusion;
     args.fusion.ApplyTo(&online.fusion);
     online.instance_rule = args.instances;
+    online.completion_radius_m = args.completion_radius_m;
     online.history = args.history;
     pipeline::PipelineRunner runner(params, model ? &*model : nullptr, online);
     const pipeline::Pipeline& pipe = runner.pipeline();
@@ -167,6 +169,7 @@ void RegisterRunCommand(CLI::App& app, CommandRun& run) {
         ->excludes(no_gnn);
     AddFusionOptions(*cmd, args->fusion)->excludes(no_gnn);
     AddInstanceOption(*cmd, args->instances)->excludes(no_gnn);
+    AddCompletionOption(*cmd, args->completion_radius_m)->excludes(no_gnn);
     cmd->add_flag("--history", args->history,
                   "graph.json lists every segment's fused class after each update");
     cmd->add_option("--graph-every", args->graph_every,

@@ -249,8 +249,13 @@ std::optional<pipeline::GraphPredictions> SavedPredictions(const exporter::Resul
     p.model_id = r.model;
     p.predicate_threshold = r.predicate_threshold;
     for (const exporter::SegmentRecord& seg : r.segments) {
-        if (seg.class_probs.empty()) continue;
         const SegmentId id(seg.id);
+        if (seg.label_source == "completion" && seg.class_id >= 0) {
+            p.completed[id] = {seg.class_id, SegmentId(seg.instance), SegmentId(seg.completed_from),
+                               seg.completed_share};
+            continue;
+        }
+        if (seg.class_probs.empty()) continue;
         std::copy(seg.class_probs.begin(), seg.class_probs.end(), p.node_probs[id].begin());
         p.node_weight[id] = seg.fusion_weight;
         p.instance[id] = SegmentId(seg.instance);

@@ -55,6 +55,15 @@ CLI::Option* AddInstanceOption(CLI::App& command, graph::InstanceRule& rule) {
                                graph::InstanceRuleName(graph::InstanceRule::kComponents)}));
 }
 
+CLI::Option* AddCompletionOption(CLI::App& command, float& radius_m) {
+    return command
+        .add_option("--completion-radius", radius_m,
+                    "label completion: a segment too small for the network takes the class and "
+                    "instance most of its surfels find on a predicted segment within this many "
+                    "metres (default 0.1; 0: off, such segments stay unknown)")
+        ->check(CLI::Range(0.0, 1.0));
+}
+
 void AddSourceOptions(CLI::App& command, io::SourceOptions& o) {
     command.add_option("--stride", o.stride, "use every N-th frame")->check(PositiveCheck());
     command.add_option("--first", o.first, "first frame index used")->check(NonNegativeCheck());

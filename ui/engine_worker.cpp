@@ -87,6 +87,8 @@ struct EngineWorker::State {
     std::optional<RgbdFrame> last_frame;
     pipeline::StageTimings timings;
     std::optional<pipeline::GraphPredictions> predictions;
+    std::size_t predictions_updates = 0;  // runner updates merged when `predictions` was taken
+    int predictions_done = -1;            // `done` when it was taken
     int predicted_frame = -1;
     double gnn_ms = 0.0;
     std::map<SegmentId, Eigen::Vector2f> layout;
@@ -325,7 +327,18 @@ void EngineWorker::Run() {
             // The runner predicts inline as frames are processed (what is due); at rest the
             // fused state is the one `run --sync` would have after these frames.
             const bool predict_now = options_.model && s.done >= 0 && s.predicted_frame == s.done;
-            if (options_.model && s.done >= 0) s.predictions = s.runner->Predictions();
+            if (options_.model && s.done >= 0) {
+                // The fused predictions change when an update merges; label completion follows
+                // the map, so it is redone with each update and at rest (then it is what `run
+                // --sync` writes), not for every frame in between.
+                const std::size_t updates = s.runner->updates().size();
+                if (!s.predictions || updates != s.predictions_updates ||
+                    (at_rest && s.predictions_done != s.done)) {
+                    s.predictions = s.runner->Predictions();
+                    s.predictions_updates = updates;
+                    s.predictions_done = s.done;
+                }
+            }
             if (at_rest || playing || predict_now || MsSince(last_publish) > 100.0) {
                 pipeline::SnapshotContext ctx;
                 ctx.frame = s.done;

@@ -42,6 +42,11 @@ void DrawNode(ViewerState& state, const pipeline::SceneSnapshot& snap, const Ins
             Bar(ClassName(order[k]), n.class_probs[static_cast<std::size_t>(order[k])],
                 io::ClassColor(order[k]));
         }
+    } else if (n.completed) {
+        ImGui::Text("instance %lld, completed from segment %lld",
+                    static_cast<long long>(n.instance.value()),
+                    static_cast<long long>(n.completed_from.value()));
+        ImGui::Text("too small for the network: %.0f%% voted", 100.0f * n.completed_share);
     } else {
         ImGui::TextUnformatted("not predicted yet");
     }
@@ -142,6 +147,9 @@ std::optional<InspectedNode> InspectNode(const pipeline::SceneSnapshot& snap, Se
     InspectedNode n;
     n.id = id;
     n.predicted = s->predicted;
+    n.completed = s->completed;
+    n.completed_from = s->completed_from;
+    n.completed_share = s->completed_share;
     n.class_id = s->class_id;
     n.class_probs = s->class_probs;
     n.fusion_weight = s->fusion_weight;
@@ -188,18 +196,20 @@ std::string SelectionJson(const ViewerState& state, const pipeline::SceneSnapsho
             edges.push_back(je);
         }
         const graph::SegmentProperties& p = n->properties;
-        j["selected"] = {{"id", n->id.value()},
-                         {"predicted", n->predicted},
-                         {"class", ClassName(n->class_id)},
-                         {"class_probs", n->class_probs},
-                         {"fusion_weight", n->fusion_weight},
-                         {"instance", n->instance.value()},
-                         {"surfels", p.surfel_count},
-                         {"centroid_m", Vec(p.centroid_m)},
-                         {"bbox_size_m", Vec(p.bbox.Size())},
-                         {"volume_m3", p.volume_m3},
-                         {"last_changed_frame", p.last_changed_frame},
-                         {"edges", edges}};
+        j["selected"] = {
+            {"id", n->id.value()},
+            {"predicted", n->predicted},
+            {"label_source", n->predicted ? "network" : (n->completed ? "completion" : "none")},
+            {"class", ClassName(n->class_id)},
+            {"class_probs", n->class_probs},
+            {"fusion_weight", n->fusion_weight},
+            {"instance", n->instance.value()},
+            {"surfels", p.surfel_count},
+            {"centroid_m", Vec(p.centroid_m)},
+            {"bbox_size_m", Vec(p.bbox.Size())},
+            {"volume_m3", p.volume_m3},
+            {"last_changed_frame", p.last_changed_frame},
+            {"edges", edges}};
     }
     if (state.selected_edge) {
         j["selected_edge"] = {{"from", state.selected_edge->first.value()},

@@ -53,6 +53,9 @@ struct InspectedEdge {
 struct InspectedNode {
     SegmentId id;
     bool predicted = false;
+    bool completed = false;     ///< labelled by completion, not by the network
+    SegmentId completed_from;   ///< when completed: the predicted segment the label came from
+    float completed_share = 0;  ///< when completed: share of its surfels that voted so
     int class_id = -1;
     std::array<float, io::kNumClasses> class_probs{};
     float fusion_weight = 0.0f;

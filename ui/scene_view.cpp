@@ -96,7 +96,7 @@ Rgb8 SurfelColor(const pipeline::SceneSnapshot& snap, std::size_t i, ColorMode m
             break;
     }
     const pipeline::SnapshotSegment* s = snap.Segment(seg);
-    if (s == nullptr || !s->predicted) return kUnknownGrey;
+    if (s == nullptr || !(s->predicted || s->completed)) return kUnknownGrey;
     switch (mode) {
         case ColorMode::kSemantic:
             return io::ClassColor(s->class_id);
@@ -106,10 +106,10 @@ Rgb8 SurfelColor(const pipeline::SceneSnapshot& snap, std::size_t i, ColorMode m
             return s->class_id == io::kWallClass || s->class_id == io::kFloorClass
                        ? io::ClassColor(s->class_id)
                        : IdColor(s->instance.value());
-        case ColorMode::kConfidence:
-            return RampColor(s->confidence);
+        case ColorMode::kConfidence:  // a completed label has no belief of the network's
+            return s->predicted ? RampColor(s->confidence) : kUnknownGrey;
         case ColorMode::kEntropy:
-            return RampColor(s->entropy);
+            return s->predicted ? RampColor(s->entropy) : kUnknownGrey;
         default:
             return kUnknownGrey;
     }

@@ -7,8 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
-#include "engine/eval/point_grid.h"
+#include "engine/core/point_grid.h"
 #include "engine/graph/instances.h"
+#include "engine/graph/label_completion.h"
 
 namespace sgf::eval {
 namespace {
@@ -45,14 +46,9 @@ bool ClassPanoptic(double iou, std::int64_t tp, std::int64_t fp, std::int64_t fn
     return true;
 }
 
-struct PanopticSums {
-    std::array<double, io::kNumClasses>* iou;
-    std::array<std::int64_t, io::kNumClasses>*tp, *fp, *fn;
-};
-
 void Panoptic(const std::vector<int>& gt_class, const std::vector<std::int64_t>& gt_inst,
               const std::vector<int>& pr_class, const std::vector<std::int64_t>& pr_inst,
-              const GraphMetricParams& params, const PanopticSums& c) {
+              const GraphMetricParams& params, PanopticCounts* c) {
     // Surfels with ground truth only; stuff classes are one segment per class.
     using Key = std::pair<int, std::int64_t>;
     std::map<Key, std::int64_t> gt_area, pr_area;
@@ -74,18 +70,71 @@ void Panoptic(const std::vector<int>& gt_class, const std::vector<std::int64_t>&
         if (iou <= params.pq_match_iou) continue;  // > 0.5 makes the matching unique
         gt_matched[g] = pr_matched[p] = true;
         const auto k = static_cast<std::size_t>(g.first);
-        (*c.iou)[k] += iou;
-        ++(*c.tp)[k];
+        c->iou[k] += iou;
+        ++c->tp[k];
     }
     for (const auto& [g, n] : gt_area) {
-        if (!gt_matched[g]) ++(*c.fn)[static_cast<std::size_t>(g.first)];
+        if (!gt_matched[g]) ++c->fn[static_cast<std::size_t>(g.first)];
     }
     for (const auto& [p, n] : pr_area) {
-        if (!pr_matched[p]) ++(*c.fp)[static_cast<std::size_t>(p.first)];
+        if (!pr_matched[p]) ++c->fp[static_cast<std::size_t>(p.first)];
     }
 }
 
+/// Semantic surfel counts of the labels `pr_class` against `gt_class` (-1: none).
+void CountSurfels(const std::vector<int>& gt_class, const std::vector<int>& pr_class,
+                  SurfelCounts* c) {
+    for (std::size_t i = 0; i < gt_class.size(); ++i) {
+        if (gt_class[i] < 0) continue;
+        const auto g = static_cast<std::size_t>(gt_class[i]);
+        if (pr_class[i] == gt_class[i]) {
+            ++c->tp[g];
+        } else {
+            ++c->fn[g];
+            if (pr_class[i] >= 0) ++c->fp[static_cast<std::size_t>(pr_class[i])];
+        }
+    }
+}
+
+/// Mean PQ, SQ and RQ over the classes present in `c`.
+void MeanPanoptic(const PanopticCounts& c, double* pq, double* sq, double* rq) {
+    double pq_sum = 0, sq_sum = 0, rq_sum = 0;
+    int n = 0;
+    for (std::size_t u = 0; u < static_cast<std::size_t>(io::kNumClasses); ++u) {
+        double q = 0, s = 0, r = 0;
+        if (!ClassPanoptic(c.iou[u], c.tp[u], c.fp[u], c.fn[u], &q, &s, &r)) continue;
+        pq_sum += q, sq_sum += s, rq_sum += r;
+        ++n;
+    }
+    *pq = n ? pq_sum / n : 0.0;
+    *sq = n ? sq_sum / n : 0.0;
+    *rq = n ? rq_sum / n : 0.0;
+}
+
+/// Per-class surfel IoU (-1 where a class has no surfel on either side) and their mean.
+double SurfelIous(const SurfelCounts& c, std::array<double, io::kNumClasses>* iou) {
+    double sum = 0;
+    int n = 0;
+    for (std::size_t u = 0; u < static_cast<std::size_t>(io::kNumClasses); ++u) {
+        const std::int64_t all = c.tp[u] + c.fp[u] + c.fn[u];
+        (*iou)[u] = all > 0 ? static_cast<double>(c.tp[u]) / static_cast<double>(all) : -1.0;
+        if (all > 0) sum += (*iou)[u], ++n;
+    }
+    return n ? sum / n : 0.0;
+}
+
 }  // namespace
+
+void PanopticCounts::Add(const PanopticCounts& o) {
+    for (std::size_t k = 0; k < iou.size(); ++k) {
+        iou[k] += o.iou[k], tp[k] += o.tp[k], fp[k] += o.fp[k], fn[k] += o.fn[k];
+    }
+}
+
+void SurfelCounts::Add(const SurfelCounts& o) {
+    for (std::size_t k = 0; k < tp.size(); ++k)
+        tp[k] += o.tp[k], fp[k] += o.fp[k], fn[k] += o.fn[k];
+}
 
 void GraphMetricCounts::Add(const GraphMetricCounts& o) {
     nodes += o.nodes, node_r1 += o.node_r1, node_r3 += o.node_r3;
@@ -97,13 +146,12 @@ void GraphMetricCounts::Add(const GraphMetricCounts& o) {
         for (int b = 0; b < io::kNumClasses; ++b)
             confusion[k][static_cast<std::size_t>(b)] +=
                 o.confusion[k][static_cast<std::size_t>(b)];
-        surfel_tp[k] += o.surfel_tp[k], surfel_fp[k] += o.surfel_fp[k];
-        surfel_fn[k] += o.surfel_fn[k];
-        pq_iou[k] += o.pq_iou[k], pq_tp[k] += o.pq_tp[k], pq_fp[k] += o.pq_fp[k];
-        pq_fn[k] += o.pq_fn[k];
-        pq_nn_iou[k] += o.pq_nn_iou[k], pq_nn_tp[k] += o.pq_nn_tp[k];
-        pq_nn_fp[k] += o.pq_nn_fp[k], pq_nn_fn[k] += o.pq_nn_fn[k];
     }
+    surfel.Add(o.surfel);
+    surfel_network.Add(o.surfel_network);
+    panoptic.Add(o.panoptic);
+    panoptic_network.Add(o.panoptic_network);
+    panoptic_nn.Add(o.panoptic_nn);
     scenes += o.scenes;
     nn_scenes += o.nn_scenes;
 }
@@ -179,48 +227,64 @@ GraphMetricCounts ScoreGraph(const GraphSample& s, const gnn::Prediction& p,
             gt_inst[i] = gi;
         }
         const auto it = node_of.find(s.surfel_segment[i]);
-        if (it != node_of.end()) {
+        // A node never predicted (a flat row) labels nothing.
+        if (it != node_of.end() && !Flat(p.ClassRow(it->second), K)) {
             pr_class[i] = top[it->second];
             pr_inst[i] = instance[it->second].value();
         }
-        if (gt_class[i] < 0) continue;
-        const auto g = static_cast<std::size_t>(gt_class[i]);
-        if (pr_class[i] == gt_class[i]) {
-            ++c.surfel_tp[g];
-        } else {
-            ++c.surfel_fn[g];
-            if (pr_class[i] >= 0) ++c.surfel_fp[static_cast<std::size_t>(pr_class[i])];
+    }
+    CountSurfels(gt_class, pr_class, &c.surfel_network);
+    Panoptic(gt_class, gt_inst, pr_class, pr_inst, params, &c.panoptic_network);
+    const bool positions = s.surfel_position.size() == 3 * n;
+    std::vector<Eigen::Vector3f> position;
+    if (positions) {
+        position.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            position[i] = Eigen::Vector3f(s.surfel_position[3 * i], s.surfel_position[3 * i + 1],
+                                          s.surfel_position[3 * i + 2]);
         }
     }
-    Panoptic(gt_class, gt_inst, pr_class, pr_inst, params,
-             {&c.pq_iou, &c.pq_tp, &c.pq_fp, &c.pq_fn});
-    // Nearest-neighbour mapping: surfels of segments without a prediction (too small to be
-    // nodes) take the class and instance of the nearest predicted surfel within the radius.
-    if (params.pq_nn_radius_m > 0.0f && s.surfel_position.size() == 3 * n) {
-        const auto position = [&](std::size_t i) {
-            return Eigen::Vector3f(s.surfel_position[3 * i], s.surfel_position[3 * i + 1],
-                                   s.surfel_position[3 * i + 2]);
-        };
-        std::vector<Eigen::Vector3f> predicted;
-        std::vector<std::size_t> predicted_index;
+    // Label completion, as the labelled map of `sgfusion run` has it.
+    if (positions && params.completion_radius_m > 0.0f) {
+        std::vector<SegmentId> segment(n);
+        std::map<SegmentId, graph::SegmentLabel> labelled;
+        for (std::size_t i = 0; i < n; ++i) {
+            segment[i] = SegmentId(s.surfel_segment[i]);
+            if (pr_class[i] >= 0) labelled[segment[i]] = {pr_class[i], SegmentId(pr_inst[i])};
+        }
+        const auto completed =
+            graph::CompleteLabels(position, segment, labelled, params.completion_radius_m);
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto it = completed.find(segment[i]);
+            if (it == completed.end()) continue;
+            pr_class[i] = it->second.class_id;
+            pr_inst[i] = it->second.instance.value();
+        }
+    }
+    CountSurfels(gt_class, pr_class, &c.surfel);
+    Panoptic(gt_class, gt_inst, pr_class, pr_inst, params, &c.panoptic);
+    // Nearest-neighbour mapping: surfels still without a label take the class and instance of
+    // the nearest labelled surfel within the radius.
+    if (positions && params.pq_nn_radius_m > 0.0f) {
+        std::vector<Eigen::Vector3f> labelled;
+        std::vector<std::size_t> labelled_index;
         for (std::size_t i = 0; i < n; ++i) {
             if (pr_class[i] < 0) continue;
-            predicted.push_back(position(i));
-            predicted_index.push_back(i);
+            labelled.push_back(position[i]);
+            labelled_index.push_back(i);
         }
         std::vector<int> nn_class = pr_class;
         std::vector<std::int64_t> nn_inst = pr_inst;
-        const PointGrid grid(predicted, params.pq_nn_radius_m);
+        const PointGrid grid(labelled, params.pq_nn_radius_m);
         for (std::size_t i = 0; i < n; ++i) {
             if (pr_class[i] >= 0) continue;
-            const long long j = grid.Nearest(position(i), params.pq_nn_radius_m);
+            const long long j = grid.Nearest(position[i], params.pq_nn_radius_m);
             if (j < 0) continue;
-            const std::size_t from = predicted_index[static_cast<std::size_t>(j)];
+            const std::size_t from = labelled_index[static_cast<std::size_t>(j)];
             nn_class[i] = pr_class[from];
             nn_inst[i] = pr_inst[from];
         }
-        Panoptic(gt_class, gt_inst, nn_class, nn_inst, params,
-                 {&c.pq_nn_iou, &c.pq_nn_tp, &c.pq_nn_fp, &c.pq_nn_fn});
+        Panoptic(gt_class, gt_inst, nn_class, nn_inst, params, &c.panoptic_nn);
         c.nn_scenes = 1;
     }
     return c;
@@ -241,8 +305,8 @@ GraphMetrics Finish(const GraphMetricCounts& c) {
     m.nodes = c.nodes;
     m.predicate_pairs = c.predicate_pairs;
     m.triplets = c.triplets;
-    double seg_sum = 0, surf_sum = 0, pq_sum = 0, sq_sum = 0, rq_sum = 0;
-    int seg_n = 0, surf_n = 0, pq_n = 0;
+    double seg_sum = 0;
+    int seg_n = 0;
     for (int k = 0; k < io::kNumClasses; ++k) {
         const auto u = static_cast<std::size_t>(k);
         double tp = c.confusion[u][u], fp = 0, fn = 0;
@@ -253,39 +317,19 @@ GraphMetrics Finish(const GraphMetricCounts& c) {
         }
         m.class_iou[u] = tp + fp + fn > 0 ? tp / (tp + fp + fn) : -1.0;
         if (m.class_iou[u] >= 0) seg_sum += m.class_iou[u], ++seg_n;
-        const std::int64_t st = c.surfel_tp[u] + c.surfel_fp[u] + c.surfel_fn[u];
-        m.surfel_iou[u] = st > 0 ? ratio(c.surfel_tp[u], st) : -1.0;
-        if (st > 0) surf_sum += m.surfel_iou[u], ++surf_n;
-        m.class_pq_tp[u] = c.pq_tp[u], m.class_pq_fp[u] = c.pq_fp[u], m.class_pq_fn[u] = c.pq_fn[u];
+        const PanopticCounts& q = c.panoptic;
+        m.class_pq_tp[u] = q.tp[u], m.class_pq_fp[u] = q.fp[u], m.class_pq_fn[u] = q.fn[u];
         m.class_pq[u] = m.class_sq[u] = m.class_rq[u] = -1.0;
-        if (ClassPanoptic(c.pq_iou[u], c.pq_tp[u], c.pq_fp[u], c.pq_fn[u], &m.class_pq[u],
-                          &m.class_sq[u], &m.class_rq[u])) {
-            pq_sum += m.class_pq[u];
-            sq_sum += m.class_sq[u];
-            rq_sum += m.class_rq[u];
-            ++pq_n;
-        }
-    }
-    if (c.nn_scenes > 0) {
-        double nn_pq = 0, nn_sq = 0, nn_rq = 0;
-        int nn_n = 0;
-        for (std::size_t u = 0; u < static_cast<std::size_t>(io::kNumClasses); ++u) {
-            double pq = 0, sq = 0, rq = 0;
-            if (!ClassPanoptic(c.pq_nn_iou[u], c.pq_nn_tp[u], c.pq_nn_fp[u], c.pq_nn_fn[u], &pq,
-                               &sq, &rq))
-                continue;
-            nn_pq += pq, nn_sq += sq, nn_rq += rq;
-            ++nn_n;
-        }
-        m.pq_nn = nn_n ? nn_pq / nn_n : 0.0;
-        m.sq_nn = nn_n ? nn_sq / nn_n : 0.0;
-        m.rq_nn = nn_n ? nn_rq / nn_n : 0.0;
+        ClassPanoptic(q.iou[u], q.tp[u], q.fp[u], q.fn[u], &m.class_pq[u], &m.class_sq[u],
+                      &m.class_rq[u]);
     }
     m.segment_miou = seg_n ? seg_sum / seg_n : 0.0;
-    m.miou = surf_n ? surf_sum / surf_n : 0.0;
-    m.pq = pq_n ? pq_sum / pq_n : 0.0;
-    m.sq = pq_n ? sq_sum / pq_n : 0.0;
-    m.rq = pq_n ? rq_sum / pq_n : 0.0;
+    m.miou = SurfelIous(c.surfel, &m.surfel_iou);
+    std::array<double, io::kNumClasses> network_iou{};
+    m.miou_network = SurfelIous(c.surfel_network, &network_iou);
+    MeanPanoptic(c.panoptic, &m.pq, &m.sq, &m.rq);
+    MeanPanoptic(c.panoptic_network, &m.pq_network, &m.sq_network, &m.rq_network);
+    if (c.nn_scenes > 0) MeanPanoptic(c.panoptic_nn, &m.pq_nn, &m.sq_nn, &m.rq_nn);
     return m;
 }
 
@@ -358,6 +402,10 @@ std::string GraphMetricsJson(const GraphMetrics& m) {
                               {"pq", m.pq},
                               {"sq", m.sq},
                               {"rq", m.rq},
+                              {"miou_network", m.miou_network},
+                              {"pq_network", m.pq_network},
+                              {"sq_network", m.sq_network},
+                              {"rq_network", m.rq_network},
                               {"pq_nn", m.pq_nn},
                               {"sq_nn", m.sq_nn},
                               {"rq_nn", m.rq_nn},

@@ -11,6 +11,7 @@
 #include "engine/gnn/model.h"
 #include "engine/graph/graph_sample.h"
 #include "engine/graph/instances.h"
+#include "engine/graph/label_completion.h"
 #include "engine/io/label_set.h"
 
 namespace sgf::eval {
@@ -20,9 +21,29 @@ struct GraphMetricParams {
     float same_part_threshold = 0.5f;  ///< instances: same part edges at least this probable
     graph::InstanceRule instance_rule = graph::InstanceRule::kAverageLinkage;  ///< how they join
     float pq_match_iou = 0.5f;  ///< panoptic match threshold (unique matching)
-    /// The nearest-neighbour panoptic figures (the paper's "NN mapping"): a surfel whose segment
-    /// has no prediction takes that of the nearest predicted surfel within this radius. 0 = off
+    /// Label completion as `sgfusion run` does it (graph::CompleteLabels, radius in metres; 0 =
+    /// off): segments without a prediction take the label of the predicted segments next to
+    /// them. The surfel-level figures (mIoU, PQ) score the completed map; the `network` ones
+    /// score only the segments the network predicted.
+    float completion_radius_m = graph::kCompletionRadiusM;
+    /// The nearest-neighbour panoptic figures (the paper's "NN mapping"): a surfel still without
+    /// a label after completion takes that of the nearest labelled surfel within this radius.
+    /// 0 = off
     float pq_nn_radius_m = 0.1f;
+};
+
+/// Per-class sums behind PQ, SQ and RQ: summed IoU of the matches, matches (tp), unmatched
+/// predictions (fp) and unmatched ground truth (fn).
+struct PanopticCounts {
+    std::array<double, io::kNumClasses> iou{};
+    std::array<std::int64_t, io::kNumClasses> tp{}, fp{}, fn{};
+    void Add(const PanopticCounts& o);
+};
+
+/// Per-class surfel counts behind the semantic IoU.
+struct SurfelCounts {
+    std::array<std::int64_t, io::kNumClasses> tp{}, fp{}, fn{};
+    void Add(const SurfelCounts& o);
 };
 
 /// Counters over one or more scenes; Finish() turns them into the reported figures.
@@ -33,12 +54,11 @@ struct GraphMetricCounts {
     /// Segment-level class counts: [truth][prediction] over labelled nodes.
     std::vector<std::vector<double>> confusion =
         std::vector<std::vector<double>>(io::kNumClasses, std::vector<double>(io::kNumClasses, 0));
-    /// Surfel-level semantic counts per class.
-    std::array<std::int64_t, io::kNumClasses> surfel_tp{}, surfel_fp{}, surfel_fn{};
-    /// Panoptic sums per class; pq_nn_*: the same with nearest-neighbour mapping.
-    std::array<double, io::kNumClasses> pq_iou{}, pq_nn_iou{};
-    std::array<std::int64_t, io::kNumClasses> pq_tp{}, pq_fp{}, pq_fn{};
-    std::array<std::int64_t, io::kNumClasses> pq_nn_tp{}, pq_nn_fp{}, pq_nn_fn{};
+    /// Surfel-level semantic and panoptic counts of the labelled map (completion included);
+    /// `*_network`: of the network's predictions alone; `panoptic_nn`: with nearest-neighbour
+    /// mapping on top of completion.
+    SurfelCounts surfel, surfel_network;
+    PanopticCounts panoptic, panoptic_network, panoptic_nn;
     int nn_scenes = 0;  ///< scenes whose surfel positions allowed the nearest-neighbour figures
     int scenes = 0;
 
@@ -50,10 +70,12 @@ struct GraphMetrics {
     double object_r1 = 0, object_r3 = 0;
     double predicate_r1 = 0, predicate_r2 = 0;
     double relationship_r1 = 0, relationship_r3 = 0;
-    double segment_miou = 0;  ///< mean over classes of segment-level IoU
-    double miou = 0;          ///< semantic mIoU on surfels
-    double pq = 0, sq = 0, rq = 0;
-    /// PQ / SQ / RQ with surfels of unpredicted segments mapped to the nearest predicted surfel
+    double segment_miou = 0;        ///< mean over classes of segment-level IoU
+    double miou = 0;                ///< semantic mIoU on the surfels of the labelled map
+    double pq = 0, sq = 0, rq = 0;  ///< panoptic quality of the labelled map
+    /// mIoU, PQ, SQ and RQ of the segments the network predicted, without completion.
+    double miou_network = 0, pq_network = 0, sq_network = 0, rq_network = 0;
+    /// PQ / SQ / RQ with surfels still unlabelled mapped to the nearest labelled surfel
     /// (GraphMetricParams::pq_nn_radius_m); -1 when no scene had surfel positions.
     double pq_nn = -1, sq_nn = -1, rq_nn = -1;
     std::array<double, io::kNumClasses> class_iou{};   ///< segment level, -1 when absent

@@ -281,7 +281,9 @@ json SegmentExtras(const SegmentRecord& s) {
             {"centroid_m", Vec(s.centroid_m)},
             {"bbox_min_m", Vec(s.bbox_min_m)},
             {"bbox_max_m", Vec(s.bbox_max_m)},
-            {"fusion_weight", s.fusion_weight}};
+            {"fusion_weight", s.fusion_weight},
+            {"label_source", s.label_source.empty() ? json() : json(s.label_source)},
+            {"completed_from", s.completed_from > 0 ? json(s.completed_from) : json()}};
 }
 
 // An instance's distribution is the surfel-weighted mean of its segments' distributions, its

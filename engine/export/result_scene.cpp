@@ -126,6 +126,19 @@ SegmentRecord ParseSegment(const Reader& r, const json& s, const std::string& wh
     }
     seg.instance = seg.id;
     if (const json* i = r.Optional(s, "instance")) seg.instance = r.Int(*i, where + ".instance");
+    if (const json* l = r.Optional(s, "label_source")) {
+        seg.label_source = r.String(*l, where + ".label_source");
+        if (seg.label_source != "network" && seg.label_source != "completion") {
+            r.Fail(where + ".label_source",
+                   "'" + seg.label_source + "' is neither 'network' nor 'completion'");
+        }
+    }
+    if (const json* f = r.Optional(s, "completed_from")) {
+        seg.completed_from = r.Int(*f, where + ".completed_from");
+    }
+    if (const json* f = r.Optional(s, "completed_share")) {
+        seg.completed_share = r.Number(*f, where + ".completed_share");
+    }
     return seg;
 }
 

@@ -48,6 +48,11 @@ struct SegmentRecord {
     std::vector<float> class_probs;  ///< fused distribution in class order; empty: none
     float fusion_weight = 0.0f;      ///< fusion weight of the prediction, 0 without
     int instance = 0;                ///< id of the instance it belongs to
+    /// Where the class came from: "network" (a prediction), "completion" (taken from the
+    /// predicted segments next to it, graph.json `completed_from`), empty: not given.
+    std::string label_source;
+    int completed_from = 0;        ///< the predicted segment a completed label came from, 0: none
+    float completed_share = 0.0f;  ///< share of its surfels that voted for that label
 };
 
 /// One directed edge of graph.json (from -> to; predicates read "from PREDICATE to").

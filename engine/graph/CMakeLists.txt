@@ -4,6 +4,7 @@ sgf_add_module(graph
         fusion.cpp
         graph_sample.cpp
         instances.cpp
+        label_completion.cpp
         neighbour_graph.cpp
         scene_graph.cpp
         segment_properties.cpp

@@ -293,6 +293,10 @@ GraphPredictions PipelineRunner::Predictions() const {
         p.edge_probs[key] = f.probs;
         p.edge_weight[key] = f.weight;
     }
+    const recon::InSeg& inseg = pipe_.inseg();
+    CompletePredictions(
+        pipe_.map(), [&inseg](SegmentId id) { return inseg.ResolveSegment(id); },
+        online_.completion_radius_m, &p);
     return p;
 }
 

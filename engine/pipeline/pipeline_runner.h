@@ -37,6 +37,9 @@ struct OnlineParams {
     graph::InstanceRule instance_rule = graph::InstanceRule::kAverageLinkage;
     std::uint64_t sample_seed = 7;  ///< point sampling (as PredictGraph)
     bool history = false;           ///< record every node's fused class after each update
+    /// Label completion radius (graph::CompleteLabels), metres; 0: segments the network did not
+    /// see stay unlabelled.
+    float completion_radius_m = graph::kCompletionRadiusM;
     /// When several runners share one model (batch export's jobs), each update holds this.
     std::mutex* model_mutex = nullptr;
 };

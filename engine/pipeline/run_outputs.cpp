@@ -113,6 +113,42 @@ GraphPredictions MakeGraphPredictions(const graph::GraphSample& sample, const gn
     return out;
 }
 
+void CompletePredictions(const recon::SurfelMap& map,
+                         const std::function<SegmentId(SegmentId)>& resolve, float radius_m,
+                         GraphPredictions* p) {
+    p->completion_radius_m = radius_m;
+    p->completed.clear();
+    if (radius_m <= 0.0f) return;
+    std::map<SegmentId, graph::SegmentLabel> labelled;
+    for (const auto& [id, row] : p->node_probs) {
+        const auto inst = p->instance.find(id);
+        labelled[id] = {static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin()),
+                        inst != p->instance.end() ? inst->second : id};
+    }
+    std::vector<Eigen::Vector3f> positions;
+    std::vector<SegmentId> segments;
+    positions.reserve(map.StableCount());
+    segments.reserve(map.StableCount());
+    // Resolved once per raw label (labels are small integers).
+    std::vector<std::int64_t> resolved;
+    for (std::size_t i = 0; i < map.size(); ++i) {
+        if (!map.stable(i)) continue;
+        positions.push_back(map.positions()[i]);
+        const std::int64_t raw = map.label(i).value();
+        if (raw <= 0) {
+            segments.emplace_back(0);
+            continue;
+        }
+        if (static_cast<std::size_t>(raw) >= resolved.size()) {
+            resolved.resize(static_cast<std::size_t>(raw) + 1, -1);
+        }
+        std::int64_t& r = resolved[static_cast<std::size_t>(raw)];
+        if (r < 0) r = resolve(SegmentId(raw)).value();
+        segments.emplace_back(r);
+    }
+    p->completed = graph::CompleteLabels(positions, segments, labelled, radius_m);
+}
+
 GraphPredictions PredictGraph(const recon::SurfelMap& map, const graph::SceneGraph& graph,
                               const gnn::Model& model) {
     const graph::GraphSample sample =
@@ -140,6 +176,7 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
             if (const auto it = predictions->node_probs.find(id);
                 it != predictions->node_probs.end()) {
                 seg["class"] = std::string(io::kClassNames[Argmax(it->second)]);
+                seg["label_source"] = "network";
                 seg["class_probs"] = it->second;
                 seg["fusion_weight"] = predictions->node_weight.at(id);
                 seg["instance"] = predictions->instance.at(id).value();
@@ -159,6 +196,14 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
                     }
                     seg["history"] = list;
                 }
+            } else if (const auto c = predictions->completed.find(id);
+                       c != predictions->completed.end()) {
+                seg["class"] =
+                    std::string(io::kClassNames[static_cast<std::size_t>(c->second.class_id)]);
+                seg["label_source"] = "completion";
+                seg["instance"] = c->second.instance.value();
+                seg["completed_from"] = c->second.source.value();
+                seg["completed_share"] = c->second.share;
             }
         }
         segments.push_back(seg);
@@ -219,16 +264,25 @@ std::string GraphJson(const graph::SceneGraph& graph, const PipelineParams& para
         j["labels"] = {{"classes", classes}, {"predicates", preds}};
         j["predicate_threshold"] = predictions->predicate_threshold;
         j["instance_rule"] = graph::InstanceRuleName(predictions->instance_rule);
+        j["completion_radius_m"] = predictions->completion_radius_m;
         // Instances: members grouped by instance id; class from the summed, weighted
         // distributions of the members.
+        // Completed segments join their instance but do not vote on its class.
         std::map<SegmentId, std::vector<SegmentId>> members;
         for (const auto& [seg, inst] : predictions->instance) members[inst].push_back(seg);
+        for (const auto& [seg, c] : predictions->completed) {
+            if (graph.Node(seg) != nullptr && members.count(c.instance)) {
+                members[c.instance].push_back(seg);
+            }
+        }
         nlohmann::json instances = nlohmann::json::array();
-        for (const auto& [inst, segs] : members) {
+        for (auto& [inst, segs] : members) {
+            std::sort(segs.begin(), segs.end());
             std::array<float, io::kNumClasses> sum{};
             nlohmann::json ids = nlohmann::json::array();
             for (SegmentId s : segs) {
                 ids.push_back(s.value());
+                if (predictions->node_probs.count(s) == 0) continue;
                 const auto& row = predictions->node_probs.at(s);
                 const float w = predictions->node_weight.at(s);
                 for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += w * row[k];

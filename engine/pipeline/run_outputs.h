@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -13,6 +14,7 @@
 #include "engine/gnn/model.h"
 #include "engine/graph/graph_sample.h"
 #include "engine/graph/instances.h"
+#include "engine/graph/label_completion.h"
 #include "engine/graph/scene_graph.h"
 #include "engine/io/gravity.h"
 #include "engine/io/label_set.h"
@@ -50,7 +52,17 @@ struct GraphPredictions {
     std::map<SegmentId, SegmentId> instance;   ///< segment -> instance id (a segment id)
     std::map<SegmentId, int> node_last_frame;  ///< frames processed at the last update
     std::map<SegmentId, std::vector<NodeHistoryEntry>> history;  ///< when recorded
+    /// Segments the network did not predict that took a label from their neighbours
+    /// (graph::CompleteLabels), and the radius used (0: completion off).
+    std::map<SegmentId, graph::CompletedLabel> completed;
+    float completion_radius_m = 0.0f;
 };
+
+/// Fills `p->completed` with graph::CompleteLabels over the stable surfels of `map` (segment
+/// ids resolved by `resolve`), from the argmax class and instance of every predicted node.
+void CompletePredictions(const recon::SurfelMap& map,
+                         const std::function<SegmentId(SegmentId)>& resolve, float radius_m,
+                         GraphPredictions* p);
 
 /// Predictions of `model` output `p` for the graph of `sample`, with instances from `same part`.
 GraphPredictions MakeGraphPredictions(

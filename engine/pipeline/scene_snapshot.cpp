@@ -34,7 +34,16 @@ SnapshotSegment MakeSegment(const graph::SegmentProperties& p,
     s.instance = p.id;
     if (predictions == nullptr) return s;
     const auto it = predictions->node_probs.find(p.id);
-    if (it == predictions->node_probs.end()) return s;
+    if (it == predictions->node_probs.end()) {
+        if (const auto c = predictions->completed.find(p.id); c != predictions->completed.end()) {
+            s.completed = true;
+            s.class_id = c->second.class_id;
+            s.instance = c->second.instance;
+            s.completed_from = c->second.source;
+            s.completed_share = c->second.share;
+        }
+        return s;
+    }
     s.predicted = true;
     s.class_probs = it->second;
     s.class_id = static_cast<int>(std::max_element(it->second.begin(), it->second.end()) -

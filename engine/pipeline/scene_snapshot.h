@@ -40,7 +40,12 @@ struct SnapshotSurfels {
 /// One graph node (a segment with stable surfels) and what the network believes about it.
 struct SnapshotSegment {
     graph::SegmentProperties properties;
-    bool predicted = false;                            ///< false: the network has not seen it
+    bool predicted = false;  ///< false: the network has not seen it
+    /// Not predicted, but labelled by completion (class_id and instance from `completed_from`,
+    /// graph::CompleteLabels); confidence and entropy stay 0.
+    bool completed = false;
+    SegmentId completed_from;   ///< the predicted segment the label came from
+    float completed_share = 0;  ///< share of its surfels that voted for that label
     std::array<float, io::kNumClasses> class_probs{};  ///< fused distribution (when predicted)
     int class_id = -1;                                 ///< argmax of class_probs, -1: unknown
     float fusion_weight = 0.0f;                        ///< of the prediction, 0 without

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -235,10 +236,24 @@ TEST(GnnCliTest, RunWritesTheShippedModelsPredictions) {
     EXPECT_EQ(g.at("model").get<std::string>().rfind("sgf-", 0), 0u);
     EXPECT_EQ(g.at("labels").at("classes").size(), 20u);
     EXPECT_EQ(g.at("instance_rule"), "average");
-    int predicted = 0;
+    int predicted = 0, completed = 0;
+    std::set<int> predicted_ids;
     for (const auto& s : g.at("segments")) {
+        if (s.value("label_source", "") == "completion") {
+            // Too small for the network: a class and an instance taken from a predicted
+            // neighbour, no distribution.
+            ++completed;
+            EXPECT_FALSE(s.contains("class_probs"));
+            EXPECT_LT(s.at("surfels").get<int>(), 512);
+            EXPECT_NE(s.at("class").get<std::string>(), "unknown");
+            EXPECT_GT(s.at("completed_share").get<double>(), 0.0);
+            EXPECT_LE(s.at("completed_share").get<double>(), 1.0);
+            continue;
+        }
         if (!s.contains("class_probs")) continue;
         ++predicted;
+        predicted_ids.insert(s.at("id").get<int>());
+        EXPECT_EQ(s.at("label_source"), "network");
         double sum = 0;
         for (const auto& p : s.at("class_probs")) sum += p.get<double>();
         EXPECT_NEAR(sum, 1.0, 1e-3);
@@ -249,9 +264,30 @@ TEST(GnnCliTest, RunWritesTheShippedModelsPredictions) {
     int with_probs = 0;
     for (const auto& e : g.at("edges")) with_probs += e.contains("predicate_probs");
     EXPECT_GT(with_probs, 0);
+    // Label completion (radius 0.1 m) labels most small segments of the kitchen.
+    EXPECT_GE(completed, 10);
+    EXPECT_NEAR(g.at("completion_radius_m").get<double>(), 0.1, 1e-6);
+    for (const auto& s : g.at("segments")) {
+        if (s.value("label_source", "") != "completion") continue;
+        EXPECT_EQ(predicted_ids.count(s.at("completed_from").get<int>()), 1u) << s.dump();
+    }
     std::size_t members = 0;
     for (const auto& inst : g.at("instances")) members += inst.at("segments").size();
-    EXPECT_EQ(members, static_cast<std::size_t>(predicted));
+    EXPECT_EQ(members, static_cast<std::size_t>(predicted + completed));
+    // Off, the small segments stay unlabelled and the instances hold the network's alone.
+    const fs::path off = TempDir("run") / "off";
+    ASSERT_EQ(RunSgfusion("run " + sgf::testing::kRealSample + " --out " + off.string() +
+                          " --stride 2 --completion-radius 0")
+                  .status,
+              0);
+    const nlohmann::json h = ReadJson(off / "graph.json");
+    std::size_t off_members = 0, off_predicted = 0;
+    for (const auto& inst : h.at("instances")) off_members += inst.at("segments").size();
+    for (const auto& s : h.at("segments")) {
+        EXPECT_NE(s.value("label_source", ""), "completion");
+        off_predicted += s.contains("class_probs");
+    }
+    EXPECT_EQ(off_members, off_predicted);
 }
 
 // The shipped model on real frames: the large surfaces of the 7-Scenes kitchen are cabinet

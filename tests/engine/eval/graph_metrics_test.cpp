@@ -111,10 +111,52 @@ graph::GraphSample SceneWithSmallSegments() {
     return g;
 }
 
-TEST(GraphMetricsTest, NearestNeighbourMappingGivesSmallSegmentsTheNearestPrediction) {
+TEST(GraphMetricsTest, CompletionGivesASmallSegmentTheLabelOfItsNeighbours) {
     const graph::GraphSample g = SceneWithSmallSegments();
     const GraphMetrics m = Finish(ScoreGraph(g, Perfect(g, 0.9f)));
-    // Strict: the predicted chair holds 20 of the chair's 50 surfels (IoU 0.4), no match.
+    // The network's segments alone: the predicted chair holds 20 of the chair's 50 surfels (IoU
+    // 0.4), no match; chair surfel IoU 0.4, floor 1.
+    EXPECT_NEAR(m.pq_network, 50.0, 1e-9);
+    EXPECT_NEAR(m.miou_network, 0.7, 1e-9);
+    // Completed: 25 of segment 99's 30 surfels lie within 0.1 m of the chair, so all 30 (the 5
+    // far ones too) join the chair instance: IoU 1.
+    EXPECT_NEAR(m.pq, 100.0, 1e-9);
+    EXPECT_NEAR(m.miou, 1.0, 1e-9);
+    EXPECT_NEAR(m.pq_nn, 100.0, 1e-9);  // nothing left for the mapping
+    const nlohmann::json j = nlohmann::json::parse(GraphMetricsJson(m));
+    EXPECT_NEAR(j["pq_network"].get<double>(), 50.0, 1e-9);
+    EXPECT_NEAR(j["miou_network"].get<double>(), 0.7, 1e-9);
+    // A radius that reaches nothing completes nothing; 0 turns completion off.
+    GraphMetricParams tight;
+    tight.completion_radius_m = 0.003f;
+    tight.pq_nn_radius_m = 0.0f;
+    EXPECT_NEAR(Finish(ScoreGraph(g, Perfect(g, 0.9f), tight)).pq, 50.0, 1e-9);
+    GraphMetricParams off;
+    off.completion_radius_m = 0.0f;
+    const GraphMetrics o = Finish(ScoreGraph(g, Perfect(g, 0.9f), off));
+    EXPECT_NEAR(o.pq, 50.0, 1e-9);
+    EXPECT_NEAR(o.miou, 0.7, 1e-9);
+}
+
+TEST(GraphMetricsTest, ANodeNeverPredictedLabelsNoSurfel) {
+    const graph::GraphSample g = SceneWithSmallSegments();
+    gnn::Prediction p = Perfect(g, 0.9f);
+    // The floor node (index 2) was never predicted: a flat row, as AlignPredictions leaves it.
+    std::fill_n(p.class_probs.begin() + 2 * io::kNumClasses, io::kNumClasses,
+                1.0f / io::kNumClasses);
+    const GraphMetrics m = Finish(ScoreGraph(g, p));
+    // Its surfels count as unlabelled floor, not as class 0 (its flat argmax).
+    EXPECT_DOUBLE_EQ(m.surfel_iou[0], -1.0);
+    EXPECT_DOUBLE_EQ(m.surfel_iou[static_cast<std::size_t>(io::kFloorClass)], 0.0);
+    // The floor lies 3 m from every labelled surfel, so completion does not reach it.
+    EXPECT_EQ(m.class_pq_fn[static_cast<std::size_t>(io::kFloorClass)], 1);
+}
+
+TEST(GraphMetricsTest, NearestNeighbourMappingGivesSmallSegmentsTheNearestPrediction) {
+    const graph::GraphSample g = SceneWithSmallSegments();
+    GraphMetricParams params;
+    params.completion_radius_m = 0.0f;  // the surfel mapping alone
+    const GraphMetrics m = Finish(ScoreGraph(g, Perfect(g, 0.9f), params));
     EXPECT_NEAR(m.pq, 50.0, 1e-9);
     // Mapped: the 25 near surfels join it (IoU 45 / 50); the 5 far ones stay unpredicted.
     EXPECT_NEAR(m.pq_nn, 0.5 * (100.0 * 0.9 + 100.0), 1e-6);
@@ -122,15 +164,17 @@ TEST(GraphMetricsTest, NearestNeighbourMappingGivesSmallSegmentsTheNearestPredic
     EXPECT_NEAR(m.rq_nn, 100.0, 1e-9);
     const nlohmann::json j = nlohmann::json::parse(GraphMetricsJson(m));
     EXPECT_NEAR(j["pq_nn"].get<double>(), 95.0, 1e-6);
-    // A radius that reaches nothing leaves the strict figures; 0 turns the mapping off.
-    GraphMetricParams tight;
+    // A radius that reaches nothing leaves the unmapped figures; 0 turns the mapping off.
+    GraphMetricParams tight = params;
     tight.pq_nn_radius_m = 0.003f;
     EXPECT_NEAR(Finish(ScoreGraph(g, Perfect(g, 0.9f), tight)).pq_nn, 50.0, 1e-9);
-    GraphMetricParams off;
+    GraphMetricParams off = params;
     off.pq_nn_radius_m = 0.0f;
     EXPECT_DOUBLE_EQ(Finish(ScoreGraph(g, Perfect(g, 0.9f), off)).pq_nn, -1.0);
-    // Without surfel positions (graphs cached before they were recorded) it is not scored.
-    EXPECT_DOUBLE_EQ(Finish(ScoreGraph(Scene(), Perfect(Scene(), 0.9f))).pq_nn, -1.0);
+    // Without surfel positions (graphs cached before they were recorded) neither runs.
+    const GraphMetrics none = Finish(ScoreGraph(Scene(), Perfect(Scene(), 0.9f)));
+    EXPECT_DOUBLE_EQ(none.pq_nn, -1.0);
+    EXPECT_DOUBLE_EQ(none.pq, none.pq_network);
 }
 
 TEST(GraphMetricsTest, WrongClassesLowerRecallAndIoU) {
