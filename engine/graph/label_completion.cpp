@@ -13,6 +13,37 @@ namespace {
 /// Largest search grid; a wider box gets coarser cells.
 constexpr double kMaxGridCells = 2e6;
 
+/// Cubic cells of `size` over a box, indexed densely (x fastest).
+struct DenseCells {
+    Eigen::Vector3f origin;
+    float size = 1.0f;
+    Eigen::Vector3i dims;
+
+    DenseCells(const Eigen::AlignedBox3f& box, float cell_m)
+        : origin(box.min()),
+          size(cell_m),
+          dims((box.sizes() / cell_m).array().floor().cast<int>() + 1) {}
+    std::size_t count() const { return static_cast<std::size_t>(dims.prod()); }
+    /// The cell of a point of the box (points beyond its faces go to the nearest cell).
+    Eigen::Vector3i Of(const Eigen::Vector3f& p) const {
+        return ((p - origin) / size)
+            .array()
+            .floor()
+            .cast<int>()
+            .cwiseMax(0)
+            .cwiseMin(dims.array() - 1);
+    }
+    bool Inside(const Eigen::Vector3i& c) const {
+        return (c.array() >= 0).all() && (c.array() < dims.array()).all();
+    }
+    std::size_t Index(const Eigen::Vector3i& c) const {
+        return (static_cast<std::size_t>(c.z()) * static_cast<std::size_t>(dims.y()) +
+                static_cast<std::size_t>(c.y())) *
+                   static_cast<std::size_t>(dims.x()) +
+               static_cast<std::size_t>(c.x());
+    }
+};
+
 }  // namespace
 
 std::map<SegmentId, CompletedLabel> CompleteLabels(
@@ -21,8 +52,6 @@ std::map<SegmentId, CompletedLabel> CompleteLabels(
     std::map<SegmentId, CompletedLabel> out;
     if (radius_m <= 0.0f || labelled.empty()) return out;
     const std::size_t n = std::min(positions.size(), segments.size());
-    // Surfels to complete, and the cells around them: only labelled surfels in those cells can
-    // be within the radius, so only they go into the search grid.
     // Label of each segment id by direct index: the map's surfels of one segment are spread
     // over the arrays, so a tree lookup per surfel would dominate.
     using Entry = const std::pair<const SegmentId, SegmentLabel>;
@@ -51,67 +80,32 @@ std::map<SegmentId, CompletedLabel> CompleteLabels(
     // labelled surfels and this runs after every prediction update in the viewer.
     box.min().array() -= radius_m;
     box.max().array() += radius_m;
-    const Eigen::Vector3f extent = box.sizes();
     float cell = 0.5f * radius_m;
-    Eigen::Vector3i dims;
-    for (;;) {
-        dims = (extent / cell).array().floor().cast<int>() + 1;
-        if (static_cast<double>(dims.x()) * dims.y() * dims.z() <= kMaxGridCells) break;
-        cell *= 1.5f;
-    }
+    while (static_cast<double>(DenseCells(box, cell).count()) > kMaxGridCells) cell *= 1.5f;
+    const DenseCells fine(box, cell);
     const int rings = static_cast<int>(std::ceil(radius_m / cell - 1e-4f));
-    const auto cell_of = [&](const Eigen::Vector3f& p) -> Eigen::Vector3i {
-        return ((p - box.min()) / cell)
-            .array()
-            .floor()
-            .cast<int>()
-            .cwiseMax(0)
-            .cwiseMin(dims.array() - 1);
-    };
-    const auto linear = [&](const Eigen::Vector3i& c) {
-        return (static_cast<std::size_t>(c.z()) * static_cast<std::size_t>(dims.y()) +
-                static_cast<std::size_t>(c.y())) *
-                   static_cast<std::size_t>(dims.x()) +
-               static_cast<std::size_t>(c.x());
-    };
     // A coarse mask (cells of the radius) of where open surfels are, widened by one cell:
     // most labelled surfels are far from every open one and are skipped after one look-up.
-    const float coarse = std::max(radius_m, cell);
-    const Eigen::Vector3i coarse_dims = (extent / coarse).array().floor().cast<int>() + 1;
-    const auto coarse_of = [&](const Eigen::Vector3f& p) -> Eigen::Vector3i {
-        return ((p - box.min()) / coarse)
-            .array()
-            .floor()
-            .cast<int>()
-            .cwiseMax(0)
-            .cwiseMin(coarse_dims.array() - 1);
-    };
-    const auto coarse_linear = [&](const Eigen::Vector3i& c) {
-        return (static_cast<std::size_t>(c.z()) * static_cast<std::size_t>(coarse_dims.y()) +
-                static_cast<std::size_t>(c.y())) *
-                   static_cast<std::size_t>(coarse_dims.x()) +
-               static_cast<std::size_t>(c.x());
-    };
-    std::vector<std::uint8_t> near(static_cast<std::size_t>(coarse_dims.prod()), 0);
+    const DenseCells coarse(box, std::max(radius_m, cell));
+    std::vector<std::uint8_t> near(coarse.count(), 0);
     for (std::size_t i : open) {
-        const Eigen::Vector3i c0 = coarse_of(positions[i]);
+        const Eigen::Vector3i c0 = coarse.Of(positions[i]);
         for (int dz = -1; dz <= 1; ++dz) {
             for (int dy = -1; dy <= 1; ++dy) {
                 for (int dx = -1; dx <= 1; ++dx) {
                     const Eigen::Vector3i c = c0 + Eigen::Vector3i(dx, dy, dz);
-                    if ((c.array() < 0).any() || (c.array() >= coarse_dims.array()).any()) continue;
-                    near[coarse_linear(c)] = 1;
+                    if (coarse.Inside(c)) near[coarse.Index(c)] = 1;
                 }
             }
         }
     }
-    std::vector<std::uint32_t> start(static_cast<std::size_t>(dims.prod()) + 1, 0);
+    std::vector<std::uint32_t> start(fine.count() + 1, 0);
     std::vector<std::pair<std::size_t, std::size_t>> sources;  // (surfel, cell)
     for (std::size_t i = 0; i < n; ++i) {
-        if (!box.contains(positions[i]) || !near[coarse_linear(coarse_of(positions[i]))]) continue;
+        if (!box.contains(positions[i]) || !near[coarse.Index(coarse.Of(positions[i]))]) continue;
         Entry* entry = label_of(segments[i]);
         if (entry == nullptr || entry->second.class_id < 0) continue;
-        const std::size_t c = linear(cell_of(positions[i]));
+        const std::size_t c = fine.Index(fine.Of(positions[i]));
         sources.emplace_back(i, c);
         ++start[c + 1];
     }
@@ -121,10 +115,11 @@ std::map<SegmentId, CompletedLabel> CompleteLabels(
     std::vector<std::size_t> in_cell(sources.size());
     for (const auto& [i, c] : sources) in_cell[fill[c]++] = i;
     // Nearest labelled surfel within the radius: rings of cells around the query's, stopping
-    // once the best lies nearer than any cell of the next ring can.
+    // once the best lies nearer than any cell of the next ring can (a point outside ring k is
+    // at least k cells from the query).
     const float r2 = radius_m * radius_m;
     const auto nearest = [&](const Eigen::Vector3f& q) -> long long {
-        const Eigen::Vector3i c0 = cell_of(q);
+        const Eigen::Vector3i c0 = fine.Of(q);
         long long best = -1;
         float best_d2 = r2;
         for (int k = 0; k <= rings; ++k) {
@@ -133,8 +128,8 @@ std::map<SegmentId, CompletedLabel> CompleteLabels(
                     for (int dx = -k; dx <= k; ++dx) {
                         if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != k) continue;
                         const Eigen::Vector3i c = c0 + Eigen::Vector3i(dx, dy, dz);
-                        if ((c.array() < 0).any() || (c.array() >= dims.array()).any()) continue;
-                        const std::size_t l = linear(c);
+                        if (!fine.Inside(c)) continue;
+                        const std::size_t l = fine.Index(c);
                         for (std::uint32_t j = start[l]; j < start[l + 1]; ++j) {
                             const float d2 = (positions[in_cell[j]] - q).squaredNorm();
                             if (d2 <= best_d2)

@@ -96,5 +96,31 @@ TEST(LabelCompletionTest, ATieGoesToTheLowerInstance) {
     EXPECT_FLOAT_EQ(c.share, 0.5f);
 }
 
+TEST(LabelCompletionTest, AWideScanGetsCoarserCellsAndTheSameAnswer) {
+    // Open segments 300 m apart: the search grid over their box would need 6000^2 cells of
+    // 5 cm, so its cells grow past the radius; the answers must not change.
+    std::vector<Eigen::Vector3f> pos;
+    std::vector<SegmentId> seg;
+    AddLine(SegmentId(1), 20, 0.0f, 0.01f, 0.0f, &pos, &seg);
+    AddLine(SegmentId(5), 10, 0.0f, 0.01f, 0.07f, &pos, &seg);  // next to 1
+    AddLine(SegmentId(2), 20, 300.0f, 0.01f, 300.0f, &pos, &seg);
+    AddLine(SegmentId(6), 10, 300.0f, 0.01f, 300.09f, &pos, &seg);  // next to 2
+    AddLine(SegmentId(7), 10, 150.0f, 0.01f, 150.0f, &pos, &seg);   // next to nothing
+    const std::map<SegmentId, SegmentLabel> labelled = {{SegmentId(1), {3, SegmentId(1)}},
+                                                        {SegmentId(2), {9, SegmentId(2)}}};
+    const auto out = CompleteLabels(pos, seg, labelled, 0.1f);
+    ASSERT_EQ(out.size(), 2u);
+    EXPECT_EQ(out.at(SegmentId(5)).class_id, 3);
+    EXPECT_FLOAT_EQ(out.at(SegmentId(5)).share, 1.0f);
+    EXPECT_EQ(out.at(SegmentId(6)).class_id, 9);
+    EXPECT_EQ(out.at(SegmentId(6)).source, SegmentId(2));
+    EXPECT_EQ(out.count(SegmentId(7)), 0u);
+    // 0.11 m off, segment 6 is just out of reach whatever the cell size.
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+        if (seg[i] == SegmentId(6)) pos[i].y() = 300.11f;
+    }
+    EXPECT_EQ(CompleteLabels(pos, seg, labelled, 0.1f).count(SegmentId(6)), 0u);
+}
+
 }  // namespace
 }  // namespace sgf::graph
