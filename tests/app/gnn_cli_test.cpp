@@ -191,6 +191,12 @@ TEST(GnnCliTest, ShippedModelMeetsBoundsOnAFixedGeneratedSet) {
     EXPECT_NEAR(class_pq_sum / static_cast<double>(full.at("panoptic_class").size()),
                 full.at("pq").get<double>(), 1e-6);
     EXPECT_EQ(full.at("panoptic_class").at("floor").at("tp"), 2);
+    // Label completion: the labelled map scores at least the network's segments alone, and
+    // labels more of the surfels.
+    EXPECT_NEAR(j.at("completion_radius_m").get<double>(), 0.1, 1e-6);
+    EXPECT_GE(full.at("pq").get<double>(), full.at("pq_network").get<double>()) << eval.out;
+    EXPECT_GT(full.at("miou").get<double>(), full.at("miou_network").get<double>()) << eval.out;
+    RecordProperty("pq_network", std::to_string(full.at("pq_network").get<double>()));
     // Nearest-neighbour mapping is scored on fresh graphs (they carry surfel positions).
     EXPECT_NEAR(j.at("pq_nn_radius_m").get<double>(), 0.1, 1e-6);
     EXPECT_GE(full.at("pq_nn").get<double>(), 0.0);
