@@ -21,6 +21,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// While playing, label completion is redone at most this often (ms); at rest always.
+constexpr double kCompletionEveryMs = 500.0;
+
 double MsSince(Clock::time_point t) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
@@ -88,7 +91,8 @@ struct EngineWorker::State {
     pipeline::StageTimings timings;
     std::optional<pipeline::GraphPredictions> predictions;
     std::size_t predictions_updates = 0;  // runner updates merged when `predictions` was taken
-    int predictions_done = -1;            // `done` when it was taken
+    Clock::time_point completed_at;       // when its label completion was computed
+    int completed_done = -1;              // `done` then
     int predicted_frame = -1;
     double gnn_ms = 0.0;
     std::map<SegmentId, Eigen::Vector2f> layout;
@@ -197,9 +201,12 @@ std::string EngineWorker::Export(const std::string& dir, bool full) {
     try {
         pipeline::PrepareOutputDir(dir);
         const std::filesystem::path out(dir);
+        // Taken afresh: while playing, the shown completion may be a few updates old.
+        std::optional<pipeline::GraphPredictions> predictions;
+        if (options_.model && s.done >= 0) predictions = s.runner->Predictions();
         const std::string json = pipeline::GraphJson(
             s.pipe->graph(), options_.params, pipeline::ScanIdFromPath(options_.path),
-            s.pipe->frames(), 1, s.predictions ? &*s.predictions : nullptr, &s.source->Gravity(),
+            s.pipe->frames(), 1, predictions ? &*predictions : nullptr, &s.source->Gravity(),
             &s.trajectory);
         std::vector<std::pair<std::string, std::vector<std::uint8_t>>> files = {
             {(out / "graph.json").string(), {json.begin(), json.end()}}};
@@ -328,15 +335,25 @@ void EngineWorker::Run() {
             // fused state is the one `run --sync` would have after these frames.
             const bool predict_now = options_.model && s.done >= 0 && s.predicted_frame == s.done;
             if (options_.model && s.done >= 0) {
-                // The fused predictions change when an update merges; label completion follows
-                // the map, so it is redone with each update and at rest (then it is what `run
-                // --sync` writes), not for every frame in between.
+                // The fused predictions change when an update merges: they are taken then and
+                // at rest. Label completion (a few ms on a room) is redone at rest, when it is
+                // what `run --sync` writes, and at most every kCompletionEveryMs while
+                // playing; in between the last one is kept.
                 const std::size_t updates = s.runner->updates().size();
-                if (!s.predictions || updates != s.predictions_updates ||
-                    (at_rest && s.predictions_done != s.done)) {
-                    s.predictions = s.runner->Predictions();
+                const bool complete =
+                    !s.predictions || (at_rest ? s.completed_done != s.done
+                                               : MsSince(s.completed_at) > kCompletionEveryMs);
+                if (!s.predictions || updates != s.predictions_updates || (at_rest && complete)) {
+                    pipeline::GraphPredictions p = s.runner->Predictions(complete);
+                    if (complete) {
+                        s.completed_at = Clock::now();
+                        s.completed_done = s.done;
+                    } else {
+                        p.completed = std::move(s.predictions->completed);
+                        p.completion_radius_m = s.predictions->completion_radius_m;
+                    }
+                    s.predictions = std::move(p);
                     s.predictions_updates = updates;
-                    s.predictions_done = s.done;
                 }
             }
             if (at_rest || playing || predict_now || MsSince(last_publish) > 100.0) {

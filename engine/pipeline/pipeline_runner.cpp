@@ -273,7 +273,7 @@ void PipelineRunner::UpdateInstances() {
     instance_ = tracker_.Assign(components, surfels, alive);
 }
 
-GraphPredictions PipelineRunner::Predictions() const {
+GraphPredictions PipelineRunner::Predictions(bool complete) const {
     GraphPredictions p;
     if (model_ == nullptr) return p;
     p.model_id = model_->id();
@@ -293,6 +293,7 @@ GraphPredictions PipelineRunner::Predictions() const {
         p.edge_probs[key] = f.probs;
         p.edge_weight[key] = f.weight;
     }
+    if (!complete) return p;
     const recon::InSeg& inseg = pipe_.inseg();
     CompletePredictions(
         pipe_.map(), [&inseg](SegmentId id) { return inseg.ResolveSegment(id); },

@@ -80,7 +80,9 @@ public:
     bool has_model() const { return model_ != nullptr; }
     /// The fused predictions and instances of the nodes and edges of the current graph. Call
     /// from the thread that steps.
-    GraphPredictions Predictions() const;
+    /// With `complete`, segments the network did not see are labelled by completion
+    /// (OnlineParams::completion_radius_m); without, `completed` stays empty (cheaper).
+    GraphPredictions Predictions(bool complete = true) const;
     /// Every update merged so far, in order.
     const std::vector<GnnUpdateRecord>& updates() const { return updates_; }
     /// The whole network over the worker's cached graph state from scratch (waits for the

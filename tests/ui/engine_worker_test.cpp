@@ -7,8 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/gnn/model.h"
 #include "engine/io/frame_source.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pipeline/pipeline_runner.h"
+#include "engine/pipeline/sequence_run.h"
 #include "ui/scene_view.h"
 
 namespace sgf::ui {
@@ -70,6 +73,42 @@ TEST(EngineWorkerTest, StepSeekBackAndPlayReplayDeterministically) {
     EXPECT_EQ(snap->frame, 49);
     EXPECT_FALSE(engine.playing());
     EXPECT_EQ(snap->surfels.positions, Reference(50));
+}
+
+// Played with the network, the viewer takes label completion only every so often; at rest it
+// shows what `run --sync` writes: the same segments completed, with the same labels.
+TEST(EngineWorkerTest, AtRestCompletedLabelsAreThoseOfASyncRun) {
+    auto model = std::make_shared<const gnn::Model>(
+        gnn::Model::Load(std::string(SGF_SOURCE_DIR) + "/assets/models/sgfusion.pt"));
+    EngineOptions options;
+    options.path = kSample;
+    options.model = model;
+    options.frames_per_second = 0.0;
+    options.graph_layout = false;
+    EngineWorker engine(options);
+    engine.Play();
+    WaitIdle(engine);
+    const auto snap = engine.Latest();
+    ASSERT_EQ(snap->frame, 49);
+
+    pipeline::OnlineParams online;
+    online.sync = true;
+    pipeline::PipelineRunner runner(options.params, model.get(), online);
+    auto source = io::OpenFrameSource(kSample);
+    pipeline::RunSequence(*source, runner);
+    const pipeline::GraphPredictions p = runner.Predictions();
+    ASSERT_GE(p.completed.size(), 10u);
+    int completed = 0;
+    for (const auto& [id, s] : snap->segments) {
+        const auto c = p.completed.find(id);
+        EXPECT_EQ(s.completed, c != p.completed.end()) << id;
+        if (!s.completed || c == p.completed.end()) continue;
+        ++completed;
+        EXPECT_EQ(s.class_id, c->second.class_id) << id;
+        EXPECT_EQ(s.instance, c->second.instance) << id;
+        EXPECT_EQ(s.completed_from, c->second.source) << id;
+    }
+    EXPECT_EQ(completed, static_cast<int>(p.completed.size()));
 }
 
 // The engine thread colours the timeline's depth and frame-segment pictures, so the drawing
