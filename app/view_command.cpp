@@ -12,6 +12,7 @@
 
 #include "app/command.h"
 #include "engine/core/error.h"
+#include "engine/graph/label_completion.h"
 #include "engine/render/gl_context.h"
 #include "engine/render/renderer.h"
 #include "engine/synth/dataset_writer.h"
@@ -32,6 +33,7 @@ struct ViewArgs {
     io::SourceOptions source;
     PipelineOptions pipeline;
     double speed_fps = 30.0;
+    float completion_radius_m = graph::kCompletionRadiusM;
     bool paused = false;
 };
 
@@ -79,6 +81,7 @@ int RunView(const ViewArgs& args) {
     options.engine.source = args.source;
     options.engine.params = MakePipelineParams(args.pipeline);
     options.engine.frames_per_second = args.speed_fps;
+    options.engine.completion_radius_m = args.completion_radius_m;
     if (!args.pipeline.no_gnn) {
         options.engine.model = std::make_shared<const gnn::Model>(LoadInferenceModel(args.model));
     }
@@ -98,6 +101,7 @@ void RegisterViewCommand(CLI::App& app, CommandRun& run) {
                     "dump-selection FILE, quit");
     CLI::Option* no_gnn = AddPipelineOptions(*cmd, args->pipeline, "no predictions");
     cmd->add_option("--model", args->model, "model (default: the shipped one)")->excludes(no_gnn);
+    AddCompletionOption(*cmd, args->completion_radius_m)->excludes(no_gnn);
     cmd->add_option("--size", args->size, "window size WxH");
     cmd->add_option("--speed", args->speed_fps,
                     "playback speed, frames per second (0: as fast as possible)")

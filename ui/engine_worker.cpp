@@ -74,6 +74,7 @@ std::unique_ptr<pipeline::PipelineRunner> MakeRunner(const EngineOptions& o) {
     pipeline::OnlineParams online;
     online.sync = true;
     online.history = true;
+    online.completion_radius_m = o.completion_radius_m;
     return std::make_unique<pipeline::PipelineRunner>(o.params, o.model.get(), online);
 }
 

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "engine/gnn/model.h"
+#include "engine/graph/label_completion.h"
 #include "engine/io/frame_source.h"
 #include "engine/pipeline/pipeline_params.h"
 #include "engine/pipeline/scene_snapshot.h"
@@ -36,6 +37,8 @@ struct EngineOptions {
     int max_checkpoints = 16;                 ///< oldest beyond this are thinned out
     double frames_per_second = 30.0;          ///< playback speed, 0: as fast as possible
     bool graph_layout = true;                 ///< compute the graph panel's 2D layout
+    /// Label completion radius (pipeline::OnlineParams::completion_radius_m); 0: off.
+    float completion_radius_m = graph::kCompletionRadiusM;
 };
 
 /// The engine thread. Commands are asynchronous and cheap; the state they lead to is
