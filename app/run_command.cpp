@@ -140,8 +140,9 @@ int RunRun(const RunArgs& args) {
         "timing.json ({} frames{}, median {:.1f} ms per frame)\n",
         args.out, pipe.map().StableCount(), pipe.graph().nodes().size(),
         pipe.graph().neighbours().EdgeCount(),
-        predictions ? fmt::format(", {} predicted by {}", predictions->node_probs.size(),
-                                  predictions->model_id)
+        predictions ? fmt::format(", {} predicted by {}, {} completed from them",
+                                  predictions->node_probs.size(), predictions->model_id,
+                                  predictions->completed.size())
                     : std::string(),
         run.timings.size(),
         run.skipped_frames > 0 ? fmt::format(", {} skipped", run.skipped_frames) : "",

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -272,6 +273,8 @@ TEST(GnnCliTest, RunWritesTheShippedModelsPredictions) {
     EXPECT_GT(with_probs, 0);
     // Label completion (radius 0.1 m) labels most small segments of the kitchen.
     EXPECT_GE(completed, 10);
+    EXPECT_NE(r.out.find(fmt::format("{} completed from them", completed)), std::string::npos)
+        << r.out;
     EXPECT_NEAR(g.at("completion_radius_m").get<double>(), 0.1, 1e-6);
     for (const auto& s : g.at("segments")) {
         if (s.value("label_source", "") != "completion") continue;
