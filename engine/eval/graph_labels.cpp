@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
-#include "engine/core/point_grid.h"
+#include "engine/eval/point_grid.h"
 #include "engine/io/label_set.h"
 
 namespace sgf::eval {

@@ -7,7 +7,7 @@
 #include <unordered_map>
 
 #include "engine/core/error.h"
-#include "engine/core/point_grid.h"
+#include "engine/eval/point_grid.h"
 
 namespace sgf::eval {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// A uniform hash grid over points for nearest-neighbour and radius queries.
+/// A uniform hash grid over points for nearest-neighbour and radius queries (eval internal).
 
 #include <cstdint>
 #include <unordered_map>
@@ -7,24 +7,13 @@
 
 #include <Eigen/Core>
 
-namespace sgf {
+namespace sgf::eval {
 
 class PointGrid {
 public:
     PointGrid(const std::vector<Eigen::Vector3f>& points, float cell_m)
         : points_(points), inv_cell_(1.0f / cell_m) {
         for (std::size_t i = 0; i < points.size(); ++i) cells_[Key(Cell(points[i]))].push_back(i);
-    }
-
-    /// Integer cell of `p` in a grid of `cell_m` cells.
-    static Eigen::Vector3i CellOf(const Eigen::Vector3f& p, float cell_m) {
-        return (p / cell_m).array().floor().cast<int>();
-    }
-    /// Hash key of cell `c` (the grid's own).
-    static std::int64_t Key(const Eigen::Vector3i& c) {
-        return (static_cast<std::int64_t>(c.x() & 0x1FFFFF) << 42) |
-               (static_cast<std::int64_t>(c.y() & 0x1FFFFF) << 21) |
-               static_cast<std::int64_t>(c.z() & 0x1FFFFF);
     }
 
     /// Index of the nearest point within `radius_m` (<= cell size), or -1.
@@ -51,6 +40,11 @@ private:
     Eigen::Vector3i Cell(const Eigen::Vector3f& p) const {
         return (p * inv_cell_).array().floor().cast<int>();
     }
+    static std::int64_t Key(const Eigen::Vector3i& c) {
+        return (static_cast<std::int64_t>(c.x() & 0x1FFFFF) << 42) |
+               (static_cast<std::int64_t>(c.y() & 0x1FFFFF) << 21) |
+               static_cast<std::int64_t>(c.z() & 0x1FFFFF);
+    }
     template <typename Fn>
     void ForNeighbours(const Eigen::Vector3f& q, Fn&& fn) const {
         const Eigen::Vector3i c = Cell(q);
@@ -70,4 +64,4 @@ private:
     std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
 };
 
-}  // namespace sgf
+}  // namespace sgf::eval
