@@ -129,6 +129,7 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
     out.stats.layer_ms.assign(static_cast<std::size_t>(layers), 0.0);
     out.stats.layer_edge_terms.assign(static_cast<std::size_t>(layers), 0);
     out.stats.layer_messages_reused.assign(static_cast<std::size_t>(layers), 0);
+    out.stats.layer_node_terms.assign(static_cast<std::size_t>(layers), 0);
     if (in.fed.nodes() > 0) {
         SGF_ASSERT(points_per_node_ == 0 || points_per_node_ == in.fed.points_per_node);
         points_per_node_ = in.fed.points_per_node;
@@ -227,6 +228,8 @@ UpdateOutput IncrementalPredictor::Update(const UpdateInput& in) {
                 s.geometry.assign(g, g + graph::kNodeGeometrySize);
                 s.level.resize(static_cast<std::size_t>(layers) + 1);
                 s.level[0].assign(f.Row(i), f.Row(i) + f.dim);
+                s.terms.resize(static_cast<std::size_t>(layers));
+                s.terms[0].clear();
                 changed_nodes.push_back(&s);
             }
         }
@@ -377,17 +380,9 @@ void IncrementalPredictor::RunLayer(int l, const NodeSet& node_set, const EdgeSe
     };
     const std::uint64_t set_stamp = NextStamp();
     for (EdgeState* e : edge_set) e->in_set = set_stamp;
-    // Edge half for the edges whose inputs changed.
-    if (!edge_set.empty()) {
-        NodeSet ends;
-        ends.reserve(2 * edge_set.size());
-        for (const EdgeState* e : edge_set) {
-            ends.push_back(e->from);
-            ends.push_back(e->to);
-        }
-        const FeatureRows nodes = gather(&ends);
-        // The edge-only term for edges whose own features changed (or that have none yet);
-        // the others changed only at an end and keep theirs.
+    // The edge-only term for edges whose own features changed (or that have none yet); the
+    // others changed only at an end and keep theirs. Stacked in the order of `edge_set`.
+    const auto edge_terms = [&] {
         FeatureRows edge{model_->config().edge_dim, {}};
         std::vector<EdgeState*> need;
         for (EdgeState* e : edge_set) {
@@ -404,50 +399,118 @@ void IncrementalPredictor::RunLayer(int l, const NodeSet& node_set, const EdgeSe
         stats->layer_edge_terms[level] = static_cast<int>(need.size());
         FeatureRows terms{model_->config().hidden_dim, {}};
         terms.data.reserve(edge_set.size() * static_cast<std::size_t>(terms.dim));
-        std::vector<int> from, to;
         for (const EdgeState* e : edge_set) {
             terms.data.insert(terms.data.end(), e->term[level].begin(), e->term[level].end());
-            from.push_back(e->from->row);
-            to.push_back(e->to->row);
         }
-        FeatureRows messages;
-        const FeatureRows out =
-            model_->LayerEdgesFromTerm(l, nodes, terms, from, to, per_edge ? &messages : nullptr);
+        return terms;
+    };
+    // Stores an edge half's results (level l+1) in the order of `edge_set`.
+    const auto store_edges = [&](const FeatureRows& out, const FeatureRows* messages) {
         for (std::size_t k = 0; k < edge_set.size(); ++k) {
             EdgeState& e = *edge_set[k];
             e.level[level + 1].assign(out.Row(k), out.Row(k) + out.dim);
-            if (per_edge) e.message[level].assign(messages.Row(k), messages.Row(k) + messages.dim);
+            if (messages)
+                e.message[level].assign(messages->Row(k), messages->Row(k) + messages->dim);
         }
-    }
-    // Node half from kept messages: the incoming edges outside `edge_set` did not change, nor
-    // did their ends, so their messages are still those of the cache.
-    if (per_edge && !node_set.empty()) {
-        const auto dim = static_cast<std::size_t>(model_->config().node_dim);
-        FeatureRows node{model_->config().node_dim, {}};
-        node.data.reserve(node_set.size() * dim);
-        FeatureRows message{model_->config().node_dim, {}};
-        message.data.assign(node_set.size() * dim, 0.0f);
-        for (std::size_t i = 0; i < node_set.size(); ++i) {
-            const NodeState& n = *node_set[i];
-            node.data.insert(node.data.end(), n.level[level].begin(), n.level[level].end());
-            float* m = message.data.data() + i * dim;
-            for (std::size_t k = 0; k < n.in.size(); ++k) {
-                const EdgeState& e = *n.in[k];
-                if (e.in_set != set_stamp) ++stats->layer_messages_reused[level];
-                const float* v = e.message[level].data();
-                SGF_ASSERT(e.message[level].size() == dim);
-                if (k == 0) {
-                    std::copy(v, v + dim, m);
-                } else {
-                    for (std::size_t d = 0; d < dim; ++d) m[d] = std::max(m[d], v[d]);
+    };
+    // Stores a node's level l+1 features; the terms of that level no longer hold.
+    const auto store_node = [&](NodeState* n, const float* row, int dim) {
+        n->level[level + 1].assign(row, row + dim);
+        if (level + 1 < n->terms.size()) n->terms[level + 1].clear();
+    };
+    if (per_edge) {
+        // Every node the layer reads (the ends of `edge_set` and `node_set` itself) by its terms:
+        // computed for those whose level-l features changed, the others' taken from the cache.
+        NodeSet rows = node_set;
+        rows.reserve(node_set.size() + 2 * edge_set.size());
+        for (EdgeState* e : edge_set) {
+            rows.push_back(e->from);
+            rows.push_back(e->to);
+        }
+        SortUnique(&rows, [](const NodeState* a, const NodeState* b) { return a->id < b->id; });
+        {
+            FeatureRows node{model_->config().node_dim, {}};
+            std::vector<NodeState*> need;
+            for (NodeState* n : rows) {
+                if (!n->terms[level].empty()) continue;
+                node.data.insert(node.data.end(), n->level[level].begin(), n->level[level].end());
+                need.push_back(n);
+            }
+            if (!need.empty()) {
+                const FeatureRows t = model_->LayerNodeTerms(l, node);
+                for (std::size_t k = 0; k < need.size(); ++k) {
+                    need[k]->terms[level].assign(t.Row(k), t.Row(k) + t.dim);
                 }
             }
+            stats->layer_node_terms[level] = static_cast<int>(need.size());
         }
-        const FeatureRows out = model_->LayerNodesFromMessages(l, node, message);
-        for (std::size_t i = 0; i < node_set.size(); ++i) {
-            node_set[i]->level[level + 1].assign(out.Row(i), out.Row(i) + out.dim);
+        FeatureRows terms{0, {}};
+        {
+            int row = 0;
+            for (NodeState* n : rows) {
+                n->row = row++;
+                terms.dim = static_cast<int>(n->terms[level].size());
+                terms.data.insert(terms.data.end(), n->terms[level].begin(), n->terms[level].end());
+            }
+        }
+        // Edge half for the edges whose inputs changed, with their messages.
+        if (!edge_set.empty()) {
+            std::vector<int> from, to;
+            for (const EdgeState* e : edge_set) {
+                from.push_back(e->from->row);
+                to.push_back(e->to->row);
+            }
+            FeatureRows messages;
+            const FeatureRows out =
+                model_->LayerEdgesFromNodeTerms(l, terms, edge_terms(), from, to, &messages);
+            store_edges(out, &messages);
+        }
+        // Node half from kept messages: the incoming edges outside `edge_set` did not change,
+        // nor did their ends, so their messages are still those of the cache.
+        if (!node_set.empty()) {
+            const auto dim = static_cast<std::size_t>(model_->config().node_dim);
+            FeatureRows message{model_->config().node_dim, {}};
+            message.data.assign(node_set.size() * dim, 0.0f);
+            std::vector<int> node_rows;
+            node_rows.reserve(node_set.size());
+            for (std::size_t i = 0; i < node_set.size(); ++i) {
+                const NodeState& n = *node_set[i];
+                node_rows.push_back(n.row);
+                float* m = message.data.data() + i * dim;
+                for (std::size_t k = 0; k < n.in.size(); ++k) {
+                    const EdgeState& e = *n.in[k];
+                    if (e.in_set != set_stamp) ++stats->layer_messages_reused[level];
+                    const float* v = e.message[level].data();
+                    SGF_ASSERT(e.message[level].size() == dim);
+                    if (k == 0) {
+                        std::copy(v, v + dim, m);
+                    } else {
+                        for (std::size_t d = 0; d < dim; ++d) m[d] = std::max(m[d], v[d]);
+                    }
+                }
+            }
+            const FeatureRows out = model_->LayerNodesFromTerms(l, terms, node_rows, message);
+            for (std::size_t i = 0; i < node_set.size(); ++i) {
+                store_node(node_set[i], out.Row(i), out.dim);
+            }
         }
         return;
+    }
+    // Edge half for the edges whose inputs changed.
+    if (!edge_set.empty()) {
+        NodeSet ends;
+        ends.reserve(2 * edge_set.size());
+        for (const EdgeState* e : edge_set) {
+            ends.push_back(e->from);
+            ends.push_back(e->to);
+        }
+        const FeatureRows nodes = gather(&ends);
+        std::vector<int> from, to;
+        for (const EdgeState* e : edge_set) {
+            from.push_back(e->from->row);
+            to.push_back(e->to->row);
+        }
+        store_edges(model_->LayerEdgesFromTerm(l, nodes, edge_terms(), from, to), nullptr);
     }
     // Node half: messages of all incoming edges (new features, now all current in the cache).
     if (!node_set.empty()) {
@@ -470,8 +533,7 @@ void IncrementalPredictor::RunLayer(int l, const NodeSet& node_set, const EdgeSe
         }
         const FeatureRows out = model_->LayerNodes(l, nodes, edge, from, to);
         for (NodeState* n : node_set) {
-            const float* r = out.Row(static_cast<std::size_t>(n->row));
-            n->level[level + 1].assign(r, r + out.dim);
+            store_node(n, out.Row(static_cast<std::size_t>(n->row)), out.dim);
         }
     }
 }

@@ -2,11 +2,12 @@
 /// Incremental inference with a per-layer feature cache (the paper's Fig. 3): level-0 features
 /// are computed only for the nodes an update feeds (and the edges touching them or new), each
 /// GNN layer recomputes the set of the level before widened by one hop, and everything else
-/// reuses cached features, down to each edge's message where the attention allows it
-/// (Model::PerEdgeMessages). Removed nodes and edges drop out of the cache; the nodes they
-/// touched are recomputed from the first GNN layer on. Besides the layers' own work an update
-/// costs one walk over the input's edges: cache entries link to their edges by pointer, and the
-/// sets of a layer are sorted vectors. Free of LibTorch: it drives Model's pieces.
+/// reuses cached features, down to each edge's message and each node's products where the
+/// attention allows it (Model::PerEdgeMessages, Model::LayerNodeTerms). Removed nodes and edges
+/// drop out of the cache; the nodes they touched are recomputed from the first GNN layer on.
+/// Besides the layers' own work an update costs one walk over the input's edges: cache entries link
+/// to their edges by pointer, and the sets of a layer are sorted vectors. Free of LibTorch: it
+/// drives Model's pieces.
 
 #include <cstdint>
 #include <map>
@@ -52,6 +53,9 @@ struct UpdateStats {
     /// Per GNN layer, the incoming messages the node half took from the cache instead of
     /// computing them (Model::PerEdgeMessages() only): edges outside layer_edges.
     std::vector<int> layer_messages_reused;
+    /// Per GNN layer, the nodes whose terms (Model::LayerNodeTerms) were computed; the layer's
+    /// other nodes and ends of its edges reused the cached ones (Model::PerEdgeMessages() only).
+    std::vector<int> layer_node_terms;
     /// Multiply-adds of the network's matrix products in this update (Model::ThreadMultiplyAdds):
     /// its compute, free of timing noise.
     std::int64_t multiply_adds = 0;
@@ -110,6 +114,10 @@ private:
         std::vector<float> points;              ///< points_per_node x kPointChannels, as fed
         std::vector<float> geometry;            ///< kNodeGeometrySize, as fed
         std::vector<std::vector<float>> level;  ///< layers + 1 feature vectors
+        /// Per layer, Model::LayerNodeTerms of level[l] (Model::PerEdgeMessages() only; empty
+        /// until computed, and emptied whenever level[l] changes): a node whose features did
+        /// not change but a neighbour's did is not multiplied again.
+        std::vector<std::vector<float>> terms;
         std::vector<float> class_probs;
         /// The edges into and out of the node, in key order (rebuilt when the edges change).
         std::vector<EdgeState*> in, out;

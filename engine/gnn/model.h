@@ -70,24 +70,32 @@ public:
     /// (row indices into `node`) from those terms and the previous level's features of their
     /// ends. Both apply the network's between-layer ReLU to their inputs when `layer` > 0.
     FeatureRows LayerEdgeTerm(int layer, const FeatureRows& edge) const;
-    /// With `messages` (PerEdgeMessages() only), also each edge's message to its `to` end
-    /// from the new features (rows x node_dim), as LayerNodes would compute it.
     FeatureRows LayerEdgesFromTerm(int layer, const FeatureRows& node, const FeatureRows& edge_term,
-                                   const std::vector<int>& from, const std::vector<int>& to,
-                                   FeatureRows* messages = nullptr) const;
+                                   const std::vector<int>& from, const std::vector<int>& to) const;
     /// GNN layer `layer`, node half: the new features of every row of `node` (previous level)
     /// from the messages of the edges `from` -> `to` given with their new features. A row's
     /// result is right only when all its incoming edges are given.
     FeatureRows LayerNodes(int layer, const FeatureRows& node, const FeatureRows& new_edge,
                            const std::vector<int>& from, const std::vector<int>& to) const;
     /// True when a node's message is the elementwise maximum of messages that each depend on
-    /// one edge and its ends (FAT attention, or none): they can then be kept per edge, and
-    /// LayerNodesFromMessages with their maximum equals LayerNodes.
+    /// one edge and its ends (FAT attention, or none). Messages can then be kept per edge, and
+    /// a layer runs from per-node terms: the three functions below chained equal
+    /// LayerEdgesFromTerm and LayerNodes.
     bool PerEdgeMessages() const;
-    /// GNN layer `layer`, node half from each row's maximum incoming message (zero for rows
-    /// without incoming edges), rows x node_dim both.
-    FeatureRows LayerNodesFromMessages(int layer, const FeatureRows& node,
-                                       const FeatureRows& message) const;
+    /// PerEdgeMessages() only. Every product of a node's previous-level features that layer
+    /// `layer` takes (rows x a width of the layer's own); they stay valid while those features
+    /// do, so a node whose features did not change need not be multiplied again.
+    FeatureRows LayerNodeTerms(int layer, const FeatureRows& node) const;
+    /// The new features of the edges `from` -> `to` (row indices into `node_terms`) from their
+    /// LayerEdgeTerm and their ends' terms, and in `messages` each edge's message to its `to`
+    /// end (rows x node_dim).
+    FeatureRows LayerEdgesFromNodeTerms(int layer, const FeatureRows& node_terms,
+                                        const FeatureRows& edge_term, const std::vector<int>& from,
+                                        const std::vector<int>& to, FeatureRows* messages) const;
+    /// The node half for the rows `rows` of `node_terms`, from each one's maximum incoming
+    /// message (zero for a node without incoming edges), rows x node_dim both.
+    FeatureRows LayerNodesFromTerms(int layer, const FeatureRows& node_terms,
+                                    const std::vector<int>& rows, const FeatureRows& message) const;
     /// Class probabilities (rows x kNumClasses) of last-level node features.
     std::vector<float> ClassProbs(const FeatureRows& node) const;
     /// Predicate probabilities (rows x kNumPredicates) of last-level edge features.

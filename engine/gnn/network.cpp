@@ -96,17 +96,36 @@ public:
     torch::Tensor UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
                               const torch::Tensor& from, const torch::Tensor& to);
     /// True when each edge's message depends on that edge and its two ends alone and the node
-    /// half takes their maximum (FAT, no attention): messages can then be kept per edge.
+    /// half takes their maximum (FAT, no attention): messages can then be kept per edge, and
+    /// the layer runs from per-node terms (NodeTerms).
     bool PerEdgeMessages() const;
-    /// The message of every edge, [E, Dn] (PerEdgeMessages() only).
-    torch::Tensor EdgeMessages(const torch::Tensor& node, const torch::Tensor& new_edge,
-                               const torch::Tensor& from, const torch::Tensor& to);
-    /// The node half from each row's aggregated (maximum) message, [N, Dn].
-    torch::Tensor UpdateNodesFromMessage(const torch::Tensor& node, const torch::Tensor& message);
+    /// PerEdgeMessages() only: every product of a node's features that the layer takes,
+    /// [N, NodeTermDim()]: the edge MLP's first layer for the node as an edge's source and as
+    /// its target, the node MLP's first layer for the node itself, and the message's node part
+    /// (FAT: the value, and per head the attention MLP's first layer on the query; none: the
+    /// message MLP's first layer). Computed once per node instead of once per edge, and valid
+    /// while the node's features are.
+    torch::Tensor NodeTerms(const torch::Tensor& node);
+    std::int64_t NodeTermDim() const;
+    std::int64_t SourceTermDim() const;
+    std::int64_t TargetTermDim() const;
+    /// From the terms of the nodes (rows indexed by `from` and `to`) and the edges' own
+    /// EdgeTerm: the new edge features, and each edge's message to its `to` end, [E, Dn].
+    std::pair<torch::Tensor, torch::Tensor> EdgesFromNodeTerms(const torch::Tensor& terms,
+                                                               const torch::Tensor& edge_term,
+                                                               const torch::Tensor& from,
+                                                               const torch::Tensor& to);
+    /// The node half from the nodes' terms and each row's aggregated (maximum) message.
+    torch::Tensor UpdateNodesFromTerms(const torch::Tensor& terms, const torch::Tensor& message);
 
 private:
+    /// SDPA and GAT: each node's message from its incoming edges.
     torch::Tensor Messages(const torch::Tensor& node, const torch::Tensor& edge,
                            const torch::Tensor& from, const torch::Tensor& to);
+    /// PerEdgeMessages(): each edge's message from its new features and the terms of its
+    /// source (`src`) and target (`tgt`) gathered per edge.
+    torch::Tensor MessagesFromGathered(const torch::Tensor& src, const torch::Tensor& tgt,
+                                       const torch::Tensor& edge);
     NetworkConfig c_;
     Mlp edge_mlp_{nullptr};
     Mlp node_mlp_{nullptr};
@@ -203,6 +222,12 @@ torch::Tensor Apply(Layer& layer, const torch::Tensor& x) {
 torch::Tensor Product(const torch::Tensor& a, const torch::Tensor& b) {
     t_multiply_adds += a.numel() * b.size(1);
     return torch::mm(a, b);
+}
+
+/// c + a [m, k] x b [k, n], counted as the product.
+torch::Tensor ProductAdd(const torch::Tensor& c, const torch::Tensor& a, const torch::Tensor& b) {
+    t_multiply_adds += a.numel() * b.size(1);
+    return torch::addmm(c, a, b);
 }
 
 /// Max over the rows of `src` that share a target index (rows with no source stay 0).
@@ -330,25 +355,88 @@ bool GnnLayerImpl::PerEdgeMessages() const {
     return c_.attention == Attention::kFat || c_.attention == Attention::kNone;
 }
 
-torch::Tensor GnnLayerImpl::EdgeMessages(const torch::Tensor& node, const torch::Tensor& edge,
-                                         const torch::Tensor& from, const torch::Tensor& to) {
-    const std::int64_t e = edge.size(0), h = c_.heads;
-    const std::int64_t dh = c_.node_dim / c_.heads;
-    if (c_.attention == Attention::kFat) {
-        // Query and value are per node: computed once per node, then gathered per edge.
-        const torch::Tensor q = Apply(query_, node).index_select(0, to).view({e, h, dh});
-        const torch::Tensor k = Apply(key_, edge).view({e, h, dh});
-        const torch::Tensor a = torch::softmax(attention_mlp_->forward(torch::cat({q, k}, -1)), -1);
-        const torch::Tensor v = Apply(value_, node).index_select(0, from).view({e, h, dh});
-        return (a * v).view({e, h * dh});
-    }
-    SGF_ASSERT(c_.attention == Attention::kNone);
-    return attention_mlp_->forward(torch::cat({node.index_select(0, from), edge}, -1));
+// A node's terms side by side, grouped by the end of an edge that takes them, so that an edge
+// gathers two slices: [as source: edge MLP source part, FAT: value / none: message MLP | as
+// target: edge MLP target part, FAT: per head the attention MLP's first layer on the query |
+// itself: node MLP node part]. The split first layers leave out their biases, which are added
+// where the parts meet.
+std::int64_t GnnLayerImpl::SourceTermDim() const {
+    return c_.hidden_dim + (c_.attention == Attention::kFat ? c_.node_dim : c_.hidden_dim);
 }
 
-torch::Tensor GnnLayerImpl::UpdateNodesFromMessage(const torch::Tensor& node,
-                                                   const torch::Tensor& message) {
-    return node_mlp_->forward(torch::cat({node, message}, -1));
+std::int64_t GnnLayerImpl::TargetTermDim() const {
+    return c_.hidden_dim + (c_.attention == Attention::kFat ? 2 * c_.node_dim : 0);
+}
+
+std::int64_t GnnLayerImpl::NodeTermDim() const {
+    SGF_ASSERT(PerEdgeMessages());
+    return SourceTermDim() + TargetTermDim() + c_.hidden_dim;
+}
+
+torch::Tensor GnnLayerImpl::NodeTerms(const torch::Tensor& node) {
+    SGF_ASSERT(PerEdgeMessages());
+    const std::int64_t n = node.size(0), dn = c_.node_dim, de = c_.edge_dim;
+    const torch::Tensor& we = edge_mlp_->first()->weight;
+    const torch::Tensor& wm = attention_mlp_->first()->weight;
+    std::vector<torch::Tensor> parts = {Product(node, we.narrow(1, 0, dn).t())};
+    if (c_.attention == Attention::kFat) {
+        const std::int64_t h = c_.heads, dh = dn / h;
+        parts.push_back(Apply(value_, node));
+        parts.push_back(Product(node, we.narrow(1, dn + de, dn).t()));
+        const torch::Tensor q = Apply(query_, node).view({n * h, dh});
+        parts.push_back(Product(q, wm.narrow(1, 0, dh).t()).view({n, 2 * dn}));
+    } else {
+        parts.push_back(Product(node, wm.narrow(1, 0, dn).t()));
+        parts.push_back(Product(node, we.narrow(1, dn + de, dn).t()));
+    }
+    parts.push_back(Product(node, node_mlp_->first()->weight.narrow(1, 0, dn).t()));
+    return torch::cat(parts, 1);
+}
+
+std::pair<torch::Tensor, torch::Tensor> GnnLayerImpl::EdgesFromNodeTerms(
+    const torch::Tensor& terms, const torch::Tensor& edge_term, const torch::Tensor& from,
+    const torch::Tensor& to) {
+    const std::int64_t hid = c_.hidden_dim;
+    const torch::Tensor src = terms.narrow(1, 0, SourceTermDim()).index_select(0, from);
+    const torch::Tensor tgt = terms.narrow(1, SourceTermDim(), TargetTermDim()).index_select(0, to);
+    torch::Tensor x = edge_term + src.narrow(1, 0, hid);
+    x.add_(tgt.narrow(1, 0, hid)).add_(edge_mlp_->first()->bias);
+    torch::Tensor edge = edge_mlp_->AfterFirst(x);
+    torch::Tensor message = MessagesFromGathered(src, tgt, edge);
+    return {std::move(edge), std::move(message)};
+}
+
+torch::Tensor GnnLayerImpl::MessagesFromGathered(const torch::Tensor& src, const torch::Tensor& tgt,
+                                                 const torch::Tensor& edge) {
+    const std::int64_t e = edge.size(0), hid = c_.hidden_dim, dn = c_.node_dim;
+    const torch::nn::Linear& first = attention_mlp_->first();
+    if (c_.attention == Attention::kFat) {
+        // Per head, the attention MLP on [query of the target, key of the edge], weighting the
+        // source's value.
+        const std::int64_t h = c_.heads, dh = dn / h;
+        const torch::Tensor k = Apply(key_, edge).view({e * h, dh});
+        torch::Tensor y = ProductAdd(tgt.narrow(1, hid, 2 * dn).reshape({e * h, 2 * dh}), k,
+                                     first->weight.narrow(1, dh, dh).t());
+        y.add_(first->bias);
+        const torch::Tensor a = torch::softmax(attention_mlp_->AfterFirst(y), -1).view({e, h, dh});
+        const torch::Tensor v = src.narrow(1, hid, dn).view({e, h, dh});
+        return (a * v).view({e, dn});
+    }
+    SGF_ASSERT(c_.attention == Attention::kNone);
+    torch::Tensor y =
+        ProductAdd(src.narrow(1, hid, hid), edge, first->weight.narrow(1, dn, c_.edge_dim).t());
+    y.add_(first->bias);
+    return attention_mlp_->AfterFirst(y);
+}
+
+torch::Tensor GnnLayerImpl::UpdateNodesFromTerms(const torch::Tensor& terms,
+                                                 const torch::Tensor& message) {
+    const std::int64_t dn = c_.node_dim, hid = c_.hidden_dim;
+    const torch::nn::Linear& first = node_mlp_->first();
+    torch::Tensor x = ProductAdd(terms.narrow(1, SourceTermDim() + TargetTermDim(), hid), message,
+                                 first->weight.narrow(1, dn, dn).t());
+    x.add_(first->bias);
+    return node_mlp_->AfterFirst(x);
 }
 
 torch::Tensor GnnLayerImpl::Messages(const torch::Tensor& node, const torch::Tensor& edge,
@@ -358,7 +446,8 @@ torch::Tensor GnnLayerImpl::Messages(const torch::Tensor& node, const torch::Ten
     switch (c_.attention) {
         case Attention::kFat:
         case Attention::kNone:
-            return ScatterMax(EdgeMessages(node, edge, from, to), to, n);
+            SGF_ASSERT(false);  // UpdateNodes takes these from the node terms
+            return {};
         case Attention::kSdpa: {
             const torch::Tensor src = torch::cat({node.index_select(0, from), edge}, -1);
             const torch::Tensor q = Apply(query_, node.index_select(0, to)).view({e, h, dh});
@@ -412,13 +501,26 @@ torch::Tensor GnnLayerImpl::UpdateEdgesFromTerm(const torch::Tensor& node,
 
 torch::Tensor GnnLayerImpl::UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
                                         const torch::Tensor& from, const torch::Tensor& to) {
-    return UpdateNodesFromMessage(node, Messages(node, new_edge, from, to));
+    if (PerEdgeMessages()) {
+        const torch::Tensor terms = NodeTerms(node);
+        const torch::Tensor message = MessagesFromGathered(
+            terms.narrow(1, 0, SourceTermDim()).index_select(0, from),
+            terms.narrow(1, SourceTermDim(), TargetTermDim()).index_select(0, to), new_edge);
+        return UpdateNodesFromTerms(terms, ScatterMax(message, to, node.size(0)));
+    }
+    return node_mlp_->forward(torch::cat({node, Messages(node, new_edge, from, to)}, -1));
 }
 
 std::pair<torch::Tensor, torch::Tensor> GnnLayerImpl::forward(const torch::Tensor& node,
                                                               const torch::Tensor& edge,
                                                               const torch::Tensor& from,
                                                               const torch::Tensor& to) {
+    if (PerEdgeMessages()) {
+        // Every product of a node's features once per node, shared by both halves.
+        const torch::Tensor terms = NodeTerms(node);
+        const auto [new_edge, message] = EdgesFromNodeTerms(terms, EdgeTerm(edge), from, to);
+        return {UpdateNodesFromTerms(terms, ScatterMax(message, to, node.size(0))), new_edge};
+    }
     const torch::Tensor new_edge = UpdateEdges(node, edge, from, to);
     return {UpdateNodes(node, new_edge, from, to), new_edge};
 }
@@ -764,7 +866,7 @@ FeatureRows Model::LayerEdgeTerm(int layer, const FeatureRows& edge) const {
 
 FeatureRows Model::LayerEdgesFromTerm(int layer, const FeatureRows& node,
                                       const FeatureRows& edge_term, const std::vector<int>& from,
-                                      const std::vector<int>& to, FeatureRows* messages) const {
+                                      const std::vector<int>& to) const {
     SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
     SGF_ASSERT(from.size() == to.size() && from.size() == edge_term.rows());
     SGF_ASSERT(edge_term.rows() == 0 || edge_term.dim == impl_->config.hidden_dim);
@@ -774,14 +876,8 @@ FeatureRows Model::LayerEdgesFromTerm(int layer, const FeatureRows& node,
     impl_->net->eval();
     torch::Tensor n = ToTensor(node);
     if (layer > 0) n = torch::relu(n);
-    GnnLayer& l = impl_->net->layer(layer);
-    const torch::Tensor f = IndexTensor(from), t = IndexTensor(to);
-    const torch::Tensor e = l->UpdateEdgesFromTerm(n, ToTensor(edge_term), f, t);
-    if (messages != nullptr) {
-        SGF_ASSERT(l->PerEdgeMessages());
-        *messages = ToRows(l->EdgeMessages(n, e, f, t));
-    }
-    return ToRows(e);
+    return ToRows(impl_->net->layer(layer)->UpdateEdgesFromTerm(
+        n, ToTensor(edge_term), IndexTensor(from), IndexTensor(to)));
 }
 
 bool Model::PerEdgeMessages() const {
@@ -789,17 +885,55 @@ bool Model::PerEdgeMessages() const {
            impl_->config.attention == Attention::kNone;
 }
 
-FeatureRows Model::LayerNodesFromMessages(int layer, const FeatureRows& node,
-                                          const FeatureRows& message) const {
-    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
-    SGF_ASSERT(node.rows() == message.rows() && PerEdgeMessages());
-    if (node.rows() == 0) return FeatureRows{impl_->config.node_dim, {}};
+FeatureRows Model::LayerNodeTerms(int layer, const FeatureRows& node) const {
+    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers && PerEdgeMessages());
+    GnnLayer& l = impl_->net->layer(layer);
+    if (node.rows() == 0) return FeatureRows{static_cast<int>(l->NodeTermDim()), {}};
     SilenceTorchWarnings();
     torch::NoGradGuard no_grad;
     impl_->net->eval();
     torch::Tensor n = ToTensor(node);
     if (layer > 0) n = torch::relu(n);
-    return ToRows(impl_->net->layer(layer)->UpdateNodesFromMessage(n, ToTensor(message)));
+    return ToRows(l->NodeTerms(n));
+}
+
+FeatureRows Model::LayerEdgesFromNodeTerms(int layer, const FeatureRows& node_terms,
+                                           const FeatureRows& edge_term,
+                                           const std::vector<int>& from, const std::vector<int>& to,
+                                           FeatureRows* messages) const {
+    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers && PerEdgeMessages());
+    SGF_ASSERT(from.size() == to.size() && from.size() == edge_term.rows());
+    SGF_ASSERT(edge_term.rows() == 0 || edge_term.dim == impl_->config.hidden_dim);
+    SGF_ASSERT(messages != nullptr);
+    if (edge_term.rows() == 0) {
+        *messages = FeatureRows{impl_->config.node_dim, {}};
+        return FeatureRows{impl_->config.edge_dim, {}};
+    }
+    SilenceTorchWarnings();
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    GnnLayer& l = impl_->net->layer(layer);
+    SGF_ASSERT(node_terms.dim == l->NodeTermDim());
+    const torch::Tensor terms = ToTensor(node_terms);
+    const torch::Tensor f = IndexTensor(from), t = IndexTensor(to);
+    const auto [e, m] = l->EdgesFromNodeTerms(terms, ToTensor(edge_term), f, t);
+    *messages = ToRows(m);
+    return ToRows(e);
+}
+
+FeatureRows Model::LayerNodesFromTerms(int layer, const FeatureRows& node_terms,
+                                       const std::vector<int>& rows,
+                                       const FeatureRows& message) const {
+    SGF_ASSERT(layer >= 0 && layer < impl_->config.layers && PerEdgeMessages());
+    SGF_ASSERT(rows.size() == message.rows());
+    if (rows.empty()) return FeatureRows{impl_->config.node_dim, {}};
+    SilenceTorchWarnings();
+    torch::NoGradGuard no_grad;
+    impl_->net->eval();
+    GnnLayer& l = impl_->net->layer(layer);
+    SGF_ASSERT(node_terms.dim == l->NodeTermDim());
+    const torch::Tensor terms = ToTensor(node_terms).index_select(0, IndexTensor(rows));
+    return ToRows(l->UpdateNodesFromTerms(terms, ToTensor(message)));
 }
 
 FeatureRows Model::LayerNodes(int layer, const FeatureRows& node, const FeatureRows& new_edge,

@@ -118,6 +118,16 @@ TEST_P(IncrementalAttentionTest, UpdatesEqualAFullForwardPassOfTheSameGraph) {
     } else {
         EXPECT_EQ(out.stats.layer_messages_reused[0], 0);
     }
+    // Each layer multiplies only the nodes whose features changed: the first layer node 5,
+    // the second the nodes the first recomputed; their neighbours' terms come from the cache.
+    ASSERT_EQ(out.stats.layer_node_terms.size(), 2u);
+    if (kept_messages) {
+        EXPECT_EQ(out.stats.layer_node_terms[0], 1);
+        EXPECT_EQ(out.stats.layer_node_terms[1], out.stats.layer_nodes[0]);
+        EXPECT_LT(out.stats.layer_node_terms[1], out.stats.layer_nodes[1]);
+    } else {
+        EXPECT_EQ(out.stats.layer_node_terms, std::vector<int>(2, 0));
+    }
 
     // 2b. Node 5 fed again with the points it was encoded from (the scheduler's refeed of a
     // segment that did not change, its edges' descriptors the same): nothing is encoded or

@@ -47,6 +47,7 @@ TEST(PipelineRunnerTest, IncrementalUpdatesEqualAFullRecomputeOfTheSameGraph) {
     // first GNN layer touches fewer nodes than the graph has in some update.
     ASSERT_GE(runner.updates().size(), 10u);
     int partial_encode = 0, partial_layer = 0, reused_terms = 0, reused_messages = 0;
+    int reused_node_terms = 0;
     for (const GnnUpdateRecord& u : runner.updates()) {
         partial_encode += u.stats.node_features < u.stats.nodes ? 1 : 0;
         partial_layer += u.stats.layer_nodes[0] < u.stats.nodes ? 1 : 0;
@@ -56,6 +57,11 @@ TEST(PipelineRunnerTest, IncrementalUpdatesEqualAFullRecomputeOfTheSameGraph) {
         // The first layer's node half takes the messages of unchanged incoming edges from the
         // cache (the shipped model's FAT attention keeps them per edge).
         reused_messages += u.stats.layer_messages_reused[0] > 0 ? 1 : 0;
+        // A layer multiplies only the nodes whose features changed (the fed ones, then those
+        // the first layer recomputed); the other nodes it reads keep their cached terms.
+        EXPECT_LE(u.stats.layer_node_terms[0], u.stats.node_features);
+        EXPECT_LE(u.stats.layer_node_terms[1], u.stats.layer_nodes[0]);
+        reused_node_terms += u.stats.layer_node_terms[1] < u.stats.layer_nodes[1] ? 1 : 0;
         EXPECT_LE(u.stats.class_predictions, u.stats.nodes);
         EXPECT_LE(u.stats.layer_nodes[0], u.stats.layer_nodes[1]);
     }
@@ -63,6 +69,7 @@ TEST(PipelineRunnerTest, IncrementalUpdatesEqualAFullRecomputeOfTheSameGraph) {
     EXPECT_GE(partial_layer, 1);
     EXPECT_GE(reused_terms, static_cast<int>(runner.updates().size()) / 2);
     EXPECT_GE(reused_messages, static_cast<int>(runner.updates().size()) / 2);
+    EXPECT_GE(reused_node_terms, static_cast<int>(runner.updates().size()) / 3);
     // Every node of the final graph the network sees has a fused, normalised prediction.
     runner.Finish();
     const GraphPredictions p = runner.Predictions();
