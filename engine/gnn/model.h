@@ -74,7 +74,8 @@ public:
                                    const std::vector<int>& from, const std::vector<int>& to) const;
     /// GNN layer `layer`, node half: the new features of every row of `node` (previous level)
     /// from the messages of the edges `from` -> `to` given with their new features. A row's
-    /// result is right only when all its incoming edges are given.
+    /// result is right only when all its incoming edges are given. Not for PerEdgeMessages()
+    /// networks, whose node half is LayerNodesFromTerms.
     FeatureRows LayerNodes(int layer, const FeatureRows& node, const FeatureRows& new_edge,
                            const std::vector<int>& from, const std::vector<int>& to) const;
     /// True when a node's message is the elementwise maximum of messages that each depend on

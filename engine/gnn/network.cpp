@@ -91,8 +91,8 @@ public:
     torch::Tensor EdgeTerm(const torch::Tensor& edge);
     torch::Tensor UpdateEdgesFromTerm(const torch::Tensor& node, const torch::Tensor& edge_term,
                                       const torch::Tensor& from, const torch::Tensor& to);
-    /// The node half: new node features from the attention-weighted messages of the incoming
-    /// edges (their new features). Rows without incoming edges get a zero message.
+    /// The node half (SDPA, GAT): new node features from the attention-weighted messages of
+    /// the incoming edges (their new features). Rows without incoming edges get a zero message.
     torch::Tensor UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
                               const torch::Tensor& from, const torch::Tensor& to);
     /// True when each edge's message depends on that edge and its two ends alone and the node
@@ -446,7 +446,7 @@ torch::Tensor GnnLayerImpl::Messages(const torch::Tensor& node, const torch::Ten
     switch (c_.attention) {
         case Attention::kFat:
         case Attention::kNone:
-            SGF_ASSERT(false);  // UpdateNodes takes these from the node terms
+            SGF_ASSERT(false);  // their messages come from the node terms
             return {};
         case Attention::kSdpa: {
             const torch::Tensor src = torch::cat({node.index_select(0, from), edge}, -1);
@@ -501,13 +501,7 @@ torch::Tensor GnnLayerImpl::UpdateEdgesFromTerm(const torch::Tensor& node,
 
 torch::Tensor GnnLayerImpl::UpdateNodes(const torch::Tensor& node, const torch::Tensor& new_edge,
                                         const torch::Tensor& from, const torch::Tensor& to) {
-    if (PerEdgeMessages()) {
-        const torch::Tensor terms = NodeTerms(node);
-        const torch::Tensor message = MessagesFromGathered(
-            terms.narrow(1, 0, SourceTermDim()).index_select(0, from),
-            terms.narrow(1, SourceTermDim(), TargetTermDim()).index_select(0, to), new_edge);
-        return UpdateNodesFromTerms(terms, ScatterMax(message, to, node.size(0)));
-    }
+    SGF_ASSERT(!PerEdgeMessages());  // those run from node terms (forward, Model)
     return node_mlp_->forward(torch::cat({node, Messages(node, new_edge, from, to)}, -1));
 }
 
@@ -939,7 +933,7 @@ FeatureRows Model::LayerNodesFromTerms(int layer, const FeatureRows& node_terms,
 FeatureRows Model::LayerNodes(int layer, const FeatureRows& node, const FeatureRows& new_edge,
                               const std::vector<int>& from, const std::vector<int>& to) const {
     SGF_ASSERT(layer >= 0 && layer < impl_->config.layers);
-    SGF_ASSERT(from.size() == to.size() && from.size() == new_edge.rows());
+    SGF_ASSERT(from.size() == to.size() && from.size() == new_edge.rows() && !PerEdgeMessages());
     if (node.rows() == 0) return FeatureRows{impl_->config.node_dim, {}};
     SilenceTorchWarnings();
     torch::NoGradGuard no_grad;
