@@ -366,17 +366,28 @@ void IncrementalPredictor::RunLayer(int l, const NodeSet& node_set, const EdgeSe
                                     std::uint64_t fresh_stamp, UpdateStats* stats) {
     const auto level = static_cast<std::size_t>(l);
     const bool per_edge = model_->PerEdgeMessages();
-    // Numbers `rows` (ascending id, unique) and stacks their level-l features.
-    const auto gather = [&](NodeSet* rows) {
+    // Numbers `rows` (ascending id, unique) and stacks one vector of each, `dim` wide.
+    const auto gather = [](NodeSet* rows, int dim, const auto& of) {
         SortUnique(rows, [](const NodeState* a, const NodeState* b) { return a->id < b->id; });
-        FeatureRows f{model_->config().node_dim, {}};
-        f.data.reserve(rows->size() * static_cast<std::size_t>(f.dim));
+        FeatureRows f{dim, {}};
+        f.data.reserve(rows->size() * static_cast<std::size_t>(dim));
         int row = 0;
         for (NodeState* n : *rows) {
             n->row = row++;
-            f.data.insert(f.data.end(), n->level[level].begin(), n->level[level].end());
+            const std::vector<float>& v = of(*n);
+            f.data.insert(f.data.end(), v.begin(), v.end());
         }
         return f;
+    };
+    const auto features = [&](const NodeState& n) -> const std::vector<float>& {
+        return n.level[level];
+    };
+    // The gathered rows of the ends of `edges`.
+    const auto ends = [](const auto& edges, std::vector<int>* from, std::vector<int>* to) {
+        for (const EdgeState* e : edges) {
+            from->push_back(e->from->row);
+            to->push_back(e->to->row);
+        }
     };
     const std::uint64_t set_stamp = NextStamp();
     for (EdgeState* e : edge_set) e->in_set = set_stamp;
@@ -444,22 +455,13 @@ void IncrementalPredictor::RunLayer(int l, const NodeSet& node_set, const EdgeSe
             }
             stats->layer_node_terms[level] = static_cast<int>(need.size());
         }
-        FeatureRows terms{0, {}};
-        {
-            int row = 0;
-            for (NodeState* n : rows) {
-                n->row = row++;
-                terms.dim = static_cast<int>(n->terms[level].size());
-                terms.data.insert(terms.data.end(), n->terms[level].begin(), n->terms[level].end());
-            }
-        }
+        const FeatureRows terms =
+            gather(&rows, rows.empty() ? 0 : static_cast<int>(rows.front()->terms[level].size()),
+                   [&](const NodeState& n) -> const std::vector<float>& { return n.terms[level]; });
         // Edge half for the edges whose inputs changed, with their messages.
         if (!edge_set.empty()) {
             std::vector<int> from, to;
-            for (const EdgeState* e : edge_set) {
-                from.push_back(e->from->row);
-                to.push_back(e->to->row);
-            }
+            ends(edge_set, &from, &to);
             FeatureRows messages;
             const FeatureRows out =
                 model_->LayerEdgesFromNodeTerms(l, terms, edge_terms(), from, to, &messages);
@@ -498,18 +500,15 @@ void IncrementalPredictor::RunLayer(int l, const NodeSet& node_set, const EdgeSe
     }
     // Edge half for the edges whose inputs changed.
     if (!edge_set.empty()) {
-        NodeSet ends;
-        ends.reserve(2 * edge_set.size());
-        for (const EdgeState* e : edge_set) {
-            ends.push_back(e->from);
-            ends.push_back(e->to);
+        NodeSet rows;
+        rows.reserve(2 * edge_set.size());
+        for (EdgeState* e : edge_set) {
+            rows.push_back(e->from);
+            rows.push_back(e->to);
         }
-        const FeatureRows nodes = gather(&ends);
+        const FeatureRows nodes = gather(&rows, model_->config().node_dim, features);
         std::vector<int> from, to;
-        for (const EdgeState* e : edge_set) {
-            from.push_back(e->from->row);
-            to.push_back(e->to->row);
-        }
+        ends(edge_set, &from, &to);
         store_edges(model_->LayerEdgesFromTerm(l, nodes, edge_terms(), from, to), nullptr);
     }
     // Node half: messages of all incoming edges (new features, now all current in the cache).
@@ -522,15 +521,14 @@ void IncrementalPredictor::RunLayer(int l, const NodeSet& node_set, const EdgeSe
                 rows.push_back(e->from);
             }
         }
-        const FeatureRows nodes = gather(&rows);
+        const FeatureRows nodes = gather(&rows, model_->config().node_dim, features);
         FeatureRows edge{model_->config().edge_dim, {}};
-        std::vector<int> from, to;
         for (const EdgeState* e : incoming) {
             edge.data.insert(edge.data.end(), e->level[level + 1].begin(),
                              e->level[level + 1].end());
-            from.push_back(e->from->row);
-            to.push_back(e->to->row);
         }
+        std::vector<int> from, to;
+        ends(incoming, &from, &to);
         const FeatureRows out = model_->LayerNodes(l, nodes, edge, from, to);
         for (NodeState* n : node_set) {
             store_node(n, out.Row(static_cast<std::size_t>(n->row)), out.dim);

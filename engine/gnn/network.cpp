@@ -378,16 +378,15 @@ torch::Tensor GnnLayerImpl::NodeTerms(const torch::Tensor& node) {
     const std::int64_t n = node.size(0), dn = c_.node_dim, de = c_.edge_dim;
     const torch::Tensor& we = edge_mlp_->first()->weight;
     const torch::Tensor& wm = attention_mlp_->first()->weight;
-    std::vector<torch::Tensor> parts = {Product(node, we.narrow(1, 0, dn).t())};
-    if (c_.attention == Attention::kFat) {
+    const bool fat = c_.attention == Attention::kFat;
+    std::vector<torch::Tensor> parts = {
+        Product(node, we.narrow(1, 0, dn).t()),
+        fat ? Apply(value_, node) : Product(node, wm.narrow(1, 0, dn).t()),
+        Product(node, we.narrow(1, dn + de, dn).t())};
+    if (fat) {
         const std::int64_t h = c_.heads, dh = dn / h;
-        parts.push_back(Apply(value_, node));
-        parts.push_back(Product(node, we.narrow(1, dn + de, dn).t()));
         const torch::Tensor q = Apply(query_, node).view({n * h, dh});
         parts.push_back(Product(q, wm.narrow(1, 0, dh).t()).view({n, 2 * dn}));
-    } else {
-        parts.push_back(Product(node, wm.narrow(1, 0, dn).t()));
-        parts.push_back(Product(node, we.narrow(1, dn + de, dn).t()));
     }
     parts.push_back(Product(node, node_mlp_->first()->weight.narrow(1, 0, dn).t()));
     return torch::cat(parts, 1);
