@@ -20,6 +20,7 @@
 #include "app/command.h"
 #include "app/frame_progress.h"
 #include "engine/core/error.h"
+#include "engine/gnn/blas_kernels.h"
 #include "engine/io/image_io.h"
 #include "engine/io/plot.h"
 #include "engine/pipeline/pipeline.h"
@@ -196,9 +197,12 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
           {"fps", thread_fps},
           {"updates", g.thread_updates},
           {"discarded_stale", g.thread_discarded}}}};
+    const gnn::BlasKernels blas = gnn::CurrentBlasKernels();
+    (*json)["gnn"]["blas"] = {
+        {"library", blas.library}, {"core", blas.core}, {"coretype_env", blas.forced}};
     *text += fmt::format(
         "network updates (inline, same core): {} updates, graph median {:.0f} nodes / {:.0f} "
-        "directed edges\n  {:<20} {:>10} {:>9}\n{}"
+        "directed edges\n  matrix products on   {}\n  {:<20} {:>10} {:>9}\n{}"
         "  fed but unchanged    {:>10.1f}           (inputs as cached: not encoded again)\n"
         "  update total         median {:.2f} ms, p95 {:.2f} ms (median by thirds {:.2f} / {:.2f} /"
         " {:.2f} ms)\n"
@@ -210,9 +214,9 @@ void AddGnnReport(const GnnBench& g, nlohmann::json* json, std::string* text) {
         " after each update)\n"
         "end to end with the GNN thread: {:.1f} fps ({} frames in {:.1f} s, {} updates)\n",
         g.updates.size(), pipeline::Quantile(nodes, 0.5), pipeline::Quantile(edges, 0.5),
-        "per update", "computed", "ms (mean)", rows, Mean(unchanged),
-        pipeline::Quantile(total, 0.5), pipeline::Quantile(total, 0.95), thirds[0], thirds[1],
-        thirds[2], pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(),
+        gnn::DescribeBlasKernels(blas), "per update", "computed", "ms (mean)", rows,
+        Mean(unchanged), pipeline::Quantile(total, 0.5), pipeline::Quantile(total, 0.95), thirds[0],
+        thirds[1], thirds[2], pipeline::Quantile(g.full_ms, 0.5), g.full_ms.size(),
         pipeline::Quantile(timed.ratio, 0.5), pipeline::Quantile(timed.steady, 0.5), timed.total,
         timed.steady_total, 1e-6 * Mean(products), 1e-6 * Mean(g.full_products),
         pipeline::Quantile(products_saved.ratio, 0.5),

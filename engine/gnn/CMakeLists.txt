@@ -1,6 +1,7 @@
 # The scene graph network (LibTorch, CPU). Torch headers stay in this folder's .cpp files.
 sgf_add_module(gnn
     SOURCES
+        blas_kernels.cpp
         gnn_config.cpp
         incremental.cpp
         model_metadata.cpp

@@ -2,6 +2,8 @@
 // output for the same input), per-frame graphs (--graph-every), per-segment history, fusion
 // weights, and `sgfusion bench` with the network (the per-update table and the full-recompute
 // comparison).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -185,6 +188,58 @@ TEST(OnlineCliTest, BenchWithTheNetworkComparesUpdatesWithFullRecomputes) {
     EXPECT_GT(gnn.at("thread").at("fps").get<double>(), 0.0);
     EXPECT_EQ(j.at("fps"), gnn.at("thread").at("fps"));
     EXPECT_GT(j.at("processing_fps").get<double>(), 0.0);
+}
+
+// `bench` names the BLAS kernels its products ran on: those OPENBLAS_CORETYPE names, or
+// OpenBLAS's own choice without it. Whichever they are, the predictions agree to rounding.
+TEST(OnlineCliTest, BenchNamesTheBlasKernelsAndTheyDoNotChangeThePredictions) {
+    const fs::path dir = TempDir("blas");
+    const std::string exe = SGF_SGFUSION_EXE;
+    const auto bench = [&](const std::string& env, const std::string& name) {
+        const Result r = sgf::testing::RunShell(env + " " + exe + " bench " + kSample +
+                                                " --last 9 --json " + (dir / name).string());
+        EXPECT_EQ(r.status, 0) << r.out;
+        return std::make_pair(r.out, ReadJson(dir / name).at("gnn").at("blas"));
+    };
+    const auto [named_text, named] = bench("env OPENBLAS_CORETYPE=Haswell", "named.json");
+    EXPECT_EQ(named.at("library").get<std::string>().rfind("OpenBLAS ", 0), 0u) << named;
+    EXPECT_EQ(named.at("core"), "Haswell");
+    EXPECT_EQ(named.at("coretype_env"), "Haswell");
+    EXPECT_NE(named_text.find("Haswell kernels (OPENBLAS_CORETYPE=Haswell)"), std::string::npos)
+        << named_text;
+    const auto [own_text, own] = bench("env -u OPENBLAS_CORETYPE", "own.json");
+    EXPECT_FALSE(own.at("core").get<std::string>().empty());
+    EXPECT_EQ(own.at("coretype_env"), "");
+    EXPECT_NE(own_text.find(own.at("core").get<std::string>() + " kernels (detected)"),
+              std::string::npos)
+        << own_text;
+
+    // The two kernel sets' predictions on the whole sample (--sync: one thread, same order).
+    std::map<std::string, nlohmann::json> predictions;
+    for (const char* env : {"env OPENBLAS_CORETYPE=Haswell", "env -u OPENBLAS_CORETYPE"}) {
+        const fs::path out = dir / (predictions.empty() ? "a" : "b");
+        const Result r = sgf::testing::RunShell(std::string(env) + " " + exe + " run " + kSample +
+                                                " --sync --out " + out.string());
+        ASSERT_EQ(r.status, 0) << r.out;
+        predictions[out.filename().string()] = ReadJson(out / "predictions.json");
+    }
+    const nlohmann::json& a = predictions["a"].begin().value();
+    const nlohmann::json& b = predictions["b"].begin().value();
+    double max_diff = 0.0;
+    int values = 0;
+    for (const char* part : {"nodes", "edges"}) {
+        ASSERT_EQ(a.at(part).size(), b.at(part).size()) << part;
+        ASSERT_GT(a.at(part).size(), 10u) << part;
+        for (const auto& [key, value] : a.at(part).items()) {
+            for (const auto& [label, log_p] : value.items()) {
+                const double other = b.at(part).at(key).at(label).get<double>();
+                max_diff = std::max(max_diff, std::abs(log_p.get<double>() - other));
+                ++values;
+            }
+        }
+    }
+    EXPECT_GT(values, 500);
+    EXPECT_LT(max_diff, 1e-3);
 }
 
 TEST(OnlineCliTest, OnlineOptionsNeedTheNetwork) {
