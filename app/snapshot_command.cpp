@@ -137,14 +137,20 @@ std::shared_ptr<pipeline::SceneSnapshot> MapSnapshot(io::FrameSource& source,
         if (args.ui && !snap->model_id.empty()) ui::AddGraphLayout(*snap);
         return snap;
     };
+    bool to_the_end = true;
     for (std::size_t i = 0; i < source.Size(); ++i) {
         RgbdFrame frame = source.Read(i);
-        if (args.frame >= 0 && frame.index.value() > args.frame) break;
+        if (args.frame >= 0 && frame.index.value() > args.frame) {
+            to_the_end = false;
+            break;
+        }
         timings = runner.Step(frame).timings;
         ctx.trajectory.push_back(frame.T_camera_to_world);
         last = std::move(frame);
         if (sink && i % static_cast<std::size_t>(args.every) == 0) sink(*snapshot());
     }
+    // The whole sequence: the map as `run` ends it (its last fragments dropped).
+    if (to_the_end) runner.FinishSequence();
     return snapshot();
 }
 

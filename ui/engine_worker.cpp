@@ -86,7 +86,8 @@ struct EngineWorker::State {
     std::unique_ptr<io::FrameSource> source;
     std::unique_ptr<pipeline::PipelineRunner> runner;  // sync: deterministic replay
     const pipeline::Pipeline* pipe = nullptr;          // runner->pipeline()
-    int done = -1;  // source position of the last processed frame
+    int done = -1;       // source position of the last processed frame
+    bool ended = false;  // the runner's FinishSequence ran after the last frame
     std::vector<Pose> trajectory;
     std::optional<RgbdFrame> last_frame;
     pipeline::StageTimings timings;
@@ -287,6 +288,7 @@ void EngineWorker::Run() {
                     s.done = s.checkpoints.back().done;
                     s.trajectory = s.checkpoints.back().trajectory;
                 }
+                s.ended = false;
                 s.predictions.reset();
                 s.predicted_frame =
                     s.runner->updates().empty() ? -1 : s.runner->updates().back().merged_at - 1;
@@ -324,6 +326,12 @@ void EngineWorker::Run() {
                         }
                     }
                 }
+            }
+            if (!s.ended && s.done == static_cast<int>(total_) - 1) {
+                // After the last frame the map is the one `run` ends with (the fragments still
+                // too young for the fragment rule dropped).
+                s.runner->FinishSequence();
+                s.ended = true;
             }
             if (playing && s.done >= static_cast<int>(total_) - 1) {
                 // The end: playback stops and the last frame is a resting one (predicted).

@@ -23,4 +23,10 @@ StepResult Pipeline::Step(const RgbdFrame& frame) {
     return r;
 }
 
+graph::GraphUpdate Pipeline::FinishSequence() {
+    inseg_.FinishSequence();
+    if (inseg_.events().empty()) return {};
+    return graph_.ApplyFrame(inseg_.map(), inseg_.events(), inseg_.frame_count() - 1);
+}
+
 }  // namespace sgf::pipeline

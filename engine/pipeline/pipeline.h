@@ -28,6 +28,9 @@ public:
 
     const PipelineParams& params() const { return params_; }
     const recon::InSeg& inseg() const { return inseg_; }
+    /// Ends the sequence after its last frame (recon::InSeg::FinishSequence) and updates the
+    /// graph with the segments that removes. Stepping afterwards continues the sequence.
+    graph::GraphUpdate FinishSequence();
     /// The segmented surfel map.
     const recon::SurfelMap& map() const { return inseg_.map(); }
     const graph::SceneGraph& graph() const { return graph_; }

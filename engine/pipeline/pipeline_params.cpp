@@ -33,7 +33,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PropagationParams, overlap_ratio
                                                 merge_label_share_min, new_segment_px_min,
                                                 split_region_px_min, label_confidence_max,
                                                 fragment_surfels_max, fragment_age_frames,
-                                                fragment_check_frames, young_segment_frames)
+                                                fragment_check_frames, fragments_at_end,
+                                                young_segment_frames)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ReconParams, pyramid, segmentation, fusion,
                                                 propagation, threshold_reference_px)
 }  // namespace sgf::recon

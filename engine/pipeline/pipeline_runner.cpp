@@ -129,6 +129,13 @@ StepResult PipelineRunner::Step(const RgbdFrame& frame) {
     return r;
 }
 
+void PipelineRunner::FinishSequence() {
+    const graph::GraphUpdate g = pipe_.FinishSequence();
+    if (model_ == nullptr) return;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!online_.sync && busy_) stale_.insert(g.removed.begin(), g.removed.end());
+}
+
 void PipelineRunner::Finish() {
     if (model_ == nullptr) return;
     WaitIdle();

@@ -70,6 +70,9 @@ public:
 
     /// Processes one frame (see the file comment). Rethrows an error of the worker.
     StepResult Step(const RgbdFrame& frame);
+    /// Ends the sequence after its last frame (Pipeline::FinishSequence); call Finish next, so
+    /// that the predictions follow the graph without the segments this removes.
+    void FinishSequence();
     /// Waits for the worker, merges its result, then predicts whatever is still due or changed
     /// in the current graph and merges that too: afterwards every node of the graph the network
     /// sees has a prediction of its latest inputs.

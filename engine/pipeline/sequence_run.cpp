@@ -52,7 +52,9 @@ SequenceRunResult Run(io::FrameSource& source, Stepper& stepper, const SequenceP
 
 SequenceRunResult RunSequence(io::FrameSource& source, Pipeline& pipeline,
                               const SequenceProgress& progress) {
-    return Run(source, pipeline, progress, [] {});
+    SequenceRunResult result = Run(source, pipeline, progress, [] {});
+    pipeline.FinishSequence();
+    return result;
 }
 
 SequenceRunResult RunSequence(io::FrameSource& source, PipelineRunner& runner,
@@ -60,6 +62,7 @@ SequenceRunResult RunSequence(io::FrameSource& source, PipelineRunner& runner,
     SequenceRunResult result = Run(source, runner, progress, [&] {
         if (after_frame) after_frame(runner);
     });
+    runner.FinishSequence();
     runner.Finish();
     return result;
 }

@@ -25,9 +25,11 @@ struct SequenceRunResult {
 };
 
 /// Reads every frame of `source` (TryRead: bad frames are skipped when the source's options
-/// allow it, otherwise InputError propagates) and steps `pipeline` with it. Throws Interrupted
-/// between frames once a stop was requested (engine/core/interrupt.h), and InputError naming the
-/// sequence when frames were read but none had a valid depth pixel (nothing to reconstruct).
+/// allow it, otherwise InputError propagates) and steps `pipeline` with it, then ends the
+/// sequence (Pipeline::FinishSequence: fragments too young to be dropped so far). Throws
+/// Interrupted between frames once a stop was requested (engine/core/interrupt.h), and InputError
+/// naming the sequence when frames were read but none had a valid depth pixel (nothing to
+/// reconstruct).
 SequenceRunResult RunSequence(io::FrameSource& source, Pipeline& pipeline,
                               const SequenceProgress& progress = nullptr);
 
@@ -35,7 +37,7 @@ SequenceRunResult RunSequence(io::FrameSource& source, Pipeline& pipeline,
 using FrameCallback = std::function<void(PipelineRunner&)>;
 
 /// The same with the online runner (reconstruction here, the network in its thread); ends
-/// with PipelineRunner::Finish, so the last graph is predicted.
+/// with PipelineRunner::FinishSequence and Finish, so the last graph is predicted.
 SequenceRunResult RunSequence(io::FrameSource& source, PipelineRunner& runner,
                               const SequenceProgress& progress = nullptr,
                               const FrameCallback& after_frame = nullptr);

@@ -96,4 +96,10 @@ FrameResult InSeg::ProcessFrame(const RgbdFrame& frame) {
     return result;
 }
 
+int InSeg::FinishSequence() {
+    events_.clear();
+    if (frame_counter_ == 0) return 0;
+    return propagator_.DropRemainingFragments(&map_, &events_).fragments_dropped;
+}
+
 }  // namespace sgf::recon

@@ -52,6 +52,10 @@ public:
     /// Processes one frame (depth in metres, colour registered to depth, camera-to-world pose).
     /// Throws InputError when the frame's sizes or intrinsics are unusable.
     FrameResult ProcessFrame(const RgbdFrame& frame);
+    /// Ends the sequence: drops the fragments that were still too young for the fragment rule
+    /// (LabelPropagator::DropRemainingFragments); events() then holds their removals. Returns how
+    /// many were dropped. Processing frames afterwards continues the same map.
+    int FinishSequence();
 
     const ReconParams& params() const { return params_; }
     /// The segmented surfel map.

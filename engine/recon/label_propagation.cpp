@@ -232,7 +232,7 @@ void LabelPropagator::Merge(const std::vector<std::pair<int, int>>& votes, Surfe
 // two objects. Their surfels become unlabelled (a region big enough to start a segment may
 // label them again). fragment_surfels_max stays below new_segment_px_min, so a segment that a
 // region keeps labelling grows past it and is never dropped and started again.
-void LabelPropagator::DropFragments(SurfelMap* map, PropagationStats* stats) {
+void LabelPropagator::DropFragments(int age_frames_min, SurfelMap* map, PropagationStats* stats) {
     const std::size_t labels = static_cast<std::size_t>(map->MaxSegmentId().value()) + 1;
     const auto& label_of = map->raw_labels();
     const auto& stable_flag = map->stable_flags();
@@ -249,7 +249,7 @@ void LabelPropagator::DropFragments(SurfelMap* map, PropagationStats* stats) {
             continue;
         }
         const std::int32_t born = l < born_.size() ? born_[l] : 0;
-        if (frame_ - born < params_.fragment_age_frames) continue;
+        if (frame_ - born < age_frames_min) continue;
         drop[l] = 1;
         ++stats->fragments_dropped;
         any = true;
@@ -383,7 +383,7 @@ PropagationStats LabelPropagator::Process(const Image<int>& regions, int region_
     PropagationStats stats;
     if (params_.fragment_surfels_max > 0 &&
         frame % std::max(1, params_.fragment_check_frames) == 0) {
-        DropFragments(map, &stats);
+        DropFragments(params_.fragment_age_frames, map, &stats);
     }
     CountOverlaps(regions, region_count, pixels, *map);
     region_label_.assign(static_cast<std::size_t>(region_count) + 1, 0);
@@ -405,6 +405,11 @@ PropagationStats LabelPropagator::Process(const Image<int>& regions, int region_
         if (!created && Root(l) == l && map->SegmentSurfelCount(SegmentId(l)) > 0)
             events->push_back({SegmentEvent::Type::kGrown, SegmentId(l), SegmentId(0)});
     }
+    AppendRemovals(map, events);
+    return stats;
+}
+
+void LabelPropagator::AppendRemovals(SurfelMap* map, std::vector<SegmentEvent>* events) const {
     std::vector<std::int32_t> emptied = map->TakeEmptied();
     std::sort(emptied.begin(), emptied.end());
     emptied.erase(std::unique(emptied.begin(), emptied.end()), emptied.end());
@@ -412,6 +417,17 @@ PropagationStats LabelPropagator::Process(const Image<int>& regions, int region_
         if (Root(l) == l && map->SegmentSurfelCount(SegmentId(l)) == 0)
             events->push_back({SegmentEvent::Type::kRemoved, SegmentId(l), SegmentId(0)});
     }
+}
+
+// The age rule gives a young segment time to grow; after the last frame there is none, so what
+// is still a fragment then stays one (a sliver seen in the last frames, a glimpse of a surface).
+PropagationStats LabelPropagator::DropRemainingFragments(SurfelMap* map,
+                                                         std::vector<SegmentEvent>* events) {
+    PropagationStats stats;
+    if (params_.fragment_surfels_max > 0 && params_.fragments_at_end) {
+        DropFragments(0, map, &stats);
+    }
+    AppendRemovals(map, events);
     return stats;
 }
 

@@ -33,6 +33,11 @@ public:
     PropagationStats Process(const Image<int>& regions, int region_count,
                              const PixelSurfels& pixels, std::int32_t frame, SurfelMap* map,
                              std::vector<SegmentEvent>* events, Image<int>* segment_ids);
+    /// The end of a sequence: drops every fragment (a segment of at most fragment_surfels_max
+    /// stable surfels) whatever its age, since no later frame can grow it, and appends the
+    /// removals to `events`. Nothing is dropped when fragment_surfels_max is 0 or
+    /// fragments_at_end is off.
+    PropagationStats DropRemainingFragments(SurfelMap* map, std::vector<SegmentEvent>* events);
     /// The surviving segment `id` was merged into (itself when never merged).
     SegmentId Find(SegmentId id) const;
 
@@ -48,7 +53,10 @@ private:
     bool Qualifies(int region, const Overlap& o) const;
     void Merge(const std::vector<std::pair<int, int>>& pairs, SurfelMap* map,
                std::vector<SegmentEvent>* events, PropagationStats* stats);
-    void DropFragments(SurfelMap* map, PropagationStats* stats);
+    /// Drops the fragments created at least `age_frames_min` frames before the current one.
+    void DropFragments(int age_frames_min, SurfelMap* map, PropagationStats* stats);
+    /// Appends a removal for each segment the map emptied since the last call.
+    void AppendRemovals(SurfelMap* map, std::vector<SegmentEvent>* events) const;
     std::int32_t YoungOverlap(int region) const;
     /// True when `label` went to a region in this frame.
     bool Taken(std::int32_t label) const;

@@ -104,6 +104,9 @@ struct PropagationParams {
     int fragment_surfels_max = 30;
     int fragment_age_frames = 30;    ///< frames since the segment was created, >= 1
     int fragment_check_frames = 10;  ///< look for fragments every this many frames, >= 1
+    /// At the end of a sequence (InSeg::FinishSequence), also drop the fragments younger than
+    /// fragment_age_frames: no later frame can grow them.
+    bool fragments_at_end = true;
     /// A region that would start a new segment first continues one it already overlaps that
     /// was created fewer than this many frames ago (a split in progress, whose new label is
     /// still too small to qualify), instead of starting another each frame. 0 = off, >= 0

@@ -1,5 +1,9 @@
 #include "engine/pipeline/pipeline.h"
 
+#include <algorithm>
+#include <map>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "engine/io/frame_source.h"
@@ -39,6 +43,48 @@ TEST(PipelineTest, TwoRunsGiveIdenticalGraphs) {
                           t.properties_ms + t.neighbours_ms;
     EXPECT_GE(t.processing_ms, stages);
     EXPECT_LT(t.processing_ms, stages + 5.0);
+}
+
+// RunSequence ends the sequence: the segments that are still fragments after the last frame
+// (at most fragment_surfels_max stable surfels, too young for the rule so far) leave the map
+// and the graph; every other segment stays as it was.
+TEST(PipelineTest, TheEndOfASequenceDropsItsRemainingFragments) {
+    auto source = io::OpenFrameSource(kSample);
+    Pipeline stepped;
+    for (std::size_t i = 0; i < source->Size(); ++i) stepped.Step(source->Read(i));
+    // Working size 160x120: the pixel and surfel thresholds apply unscaled.
+    const int max_stable = stepped.params().recon.propagation.fragment_surfels_max;
+    ASSERT_GT(max_stable, 0);
+    std::map<std::int32_t, int> stable;
+    const auto& labels = stepped.map().raw_labels();
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (labels[i] > 0) stable[labels[i]] += stepped.map().stable_flags()[i];
+    }
+    std::vector<SegmentId> fragments;
+    for (const auto& [label, n] : stable) {
+        if (n <= max_stable) fragments.emplace_back(label);
+    }
+    ASSERT_GE(fragments.size(), 5u) << "the real sample ends with young fragments";
+    const std::size_t segments = stepped.map().SegmentCount();
+    ASSERT_EQ(stepped.graph().nodes().size(), segments);
+
+    graph::GraphUpdate update = stepped.FinishSequence();
+    std::sort(update.removed.begin(), update.removed.end());
+    EXPECT_EQ(update.removed, fragments);
+    EXPECT_TRUE(update.added.empty());
+    EXPECT_EQ(stepped.map().SegmentCount(), segments - fragments.size());
+    EXPECT_EQ(stepped.graph().nodes().size(), stepped.map().SegmentCount());
+    for (SegmentId id : fragments) {
+        EXPECT_EQ(stepped.map().SegmentSurfelCount(id), 0) << id;
+        EXPECT_EQ(stepped.graph().Node(id), nullptr) << id;
+    }
+    // RunSequence does the same.
+    Pipeline run;
+    RunSequence(*source, run);
+    EXPECT_EQ(run.map().raw_labels(), stepped.map().raw_labels());
+    EXPECT_EQ(run.graph().Edges(), stepped.graph().Edges());
+    // A second end changes nothing.
+    EXPECT_TRUE(stepped.FinishSequence().removed.empty());
 }
 
 TEST(PipelineTest, WorkingLevelAndBadFrames) {

@@ -321,25 +321,27 @@ TEST(InSegTest, TwoPartsOfOneSurfaceMerge) {
 // 160x120) and below the floor's and walls', the box segments are fragments: at the first check
 // at least fragment_age_frames after their creation they are removed and their surfels become
 // unlabelled, while the floor and walls keep theirs. With the rule off (0) they stay.
+// The segments on the box of RoomCorner (mostly there) -> their stable surfels on the box;
+// key 0: the box's unlabelled stable surfels.
+std::map<std::int64_t, int> BoxSegments(const InSeg& inseg) {
+    std::map<std::int64_t, int> labels;
+    const auto& p = inseg.map().positions();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const Eigen::Vector3f& x = p[i];
+        const bool on_box = x.x() > 1.0f - 0.02f && x.x() < 1.6f + 0.02f && x.y() > 1.0f - 0.02f &&
+                            x.y() < 1.6f + 0.02f && x.z() > 0.03f && x.z() < 0.52f;
+        if (on_box && inseg.map().stable(i)) ++labels[inseg.map().label(i).value()];
+    }
+    // Segments mostly elsewhere (the floor's edge at the box) are not the box's.
+    for (auto it = labels.begin(); it != labels.end();) {
+        const int all = inseg.map().SegmentSurfelCount(SegmentId(it->first));
+        it = it->first != 0 && 2 * it->second < all ? labels.erase(it) : std::next(it);
+    }
+    return labels;
+}
+
 TEST(InSegTest, SegmentsThatStaySmallAreDroppedAsFragments) {
     const Pose away = LookAt({2.5, 3.5, 1.6}, {0.0, 3.5, 1.2});
-    const auto box_labels = [](const InSeg& inseg) {
-        std::map<std::int64_t, int> labels;  // box segment -> its stable surfels on the box
-        const auto& p = inseg.map().positions();
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            const Eigen::Vector3f& x = p[i];
-            const bool on_box = x.x() > 1.0f - 0.02f && x.x() < 1.6f + 0.02f &&
-                                x.y() > 1.0f - 0.02f && x.y() < 1.6f + 0.02f && x.z() > 0.03f &&
-                                x.z() < 0.52f;
-            if (on_box && inseg.map().stable(i)) ++labels[inseg.map().label(i).value()];
-        }
-        // Segments mostly elsewhere (the floor's edge at the box) are not the box's.
-        for (auto it = labels.begin(); it != labels.end();) {
-            const int all = inseg.map().SegmentSurfelCount(SegmentId(it->first));
-            it = it->first != 0 && 2 * it->second < all ? labels.erase(it) : std::next(it);
-        }
-        return labels;
-    };
     for (int max_surfels : {0, 1500}) {
         ReconParams params;
         params.propagation.fragment_surfels_max = max_surfels;
@@ -347,7 +349,7 @@ TEST(InSegTest, SegmentsThatStaySmallAreDroppedAsFragments) {
         InSeg inseg(params);
         inseg.ProcessFrame(Render(RoomCorner(), kView0, 0));
         inseg.ProcessFrame(Render(RoomCorner(), kView0, 1));
-        std::map<std::int64_t, int> before = box_labels(inseg);
+        std::map<std::int64_t, int> before = BoxSegments(inseg);
         const int unlabelled_before = before.count(0) ? before.at(0) : 0;
         before.erase(0);  // boundary slivers no region labelled
         ASSERT_FALSE(before.empty());
@@ -362,7 +364,7 @@ TEST(InSegTest, SegmentsThatStaySmallAreDroppedAsFragments) {
             if (n > 0 && removed_at < 0) removed_at = f;
             removed += n;
         }
-        std::map<std::int64_t, int> after = box_labels(inseg);
+        std::map<std::int64_t, int> after = BoxSegments(inseg);
         if (max_surfels == 0) {
             after.erase(0);
             EXPECT_EQ(after, before) << "with the rule off the box keeps its segments";
@@ -383,6 +385,49 @@ TEST(InSegTest, SegmentsThatStaySmallAreDroppedAsFragments) {
         // The floor and the two walls (thousands of stable surfels each) are still there.
         EXPECT_GE(inseg.map().SegmentCount() + before.size(), segments_before);
         EXPECT_GE(inseg.map().SegmentCount(), 3u);
+    }
+}
+
+// After the last frame no frame can grow a fragment, so the end of the sequence drops those
+// the age rule has not reached yet; the rule off, it drops nothing.
+TEST(InSegTest, FinishingTheSequenceDropsTheFragmentsTooYoungForTheRule) {
+    const Pose away = LookAt({2.5, 3.5, 1.6}, {0.0, 3.5, 1.2});
+    for (int max_surfels : {0, 1500}) {
+        ReconParams params;
+        params.propagation.fragment_surfels_max = max_surfels;
+        params.threshold_reference_px = 0;  // thresholds as given
+        InSeg inseg(params);
+        inseg.ProcessFrame(Render(RoomCorner(), kView0, 0));
+        inseg.ProcessFrame(Render(RoomCorner(), kView0, 1));
+        for (int f = 2; f <= 8; ++f) {  // well before the rule's check at frame 30
+            RgbdFrame frame = Render(RoomCorner(), away, 2);
+            frame.index = FrameIndex(f);
+            inseg.ProcessFrame(frame);
+            ASSERT_EQ(CountEvents(inseg, SegmentEvent::Type::kRemoved), 0) << "frame " << f;
+        }
+        std::map<std::int64_t, int> box = BoxSegments(inseg);
+        box.erase(0);
+        ASSERT_FALSE(box.empty());
+        const std::size_t segments = inseg.map().SegmentCount();
+        const int dropped = inseg.FinishSequence();
+        const int removals = CountEvents(inseg, SegmentEvent::Type::kRemoved);
+        if (max_surfels == 0) {
+            EXPECT_EQ(dropped, 0);
+            EXPECT_EQ(removals, 0);
+            EXPECT_EQ(inseg.map().SegmentCount(), segments);
+            continue;
+        }
+        EXPECT_GE(dropped, static_cast<int>(box.size()));
+        EXPECT_EQ(removals, dropped);
+        for (const auto& [label, n] : box) {
+            EXPECT_EQ(inseg.map().SegmentSurfelCount(SegmentId(label)), 0) << "segment " << label;
+        }
+        EXPECT_EQ(inseg.map().SegmentCount(), segments - static_cast<std::size_t>(dropped));
+        EXPECT_GE(inseg.map().SegmentCount(), 3u);  // the floor and the two walls
+        // Every segment left is larger than a fragment.
+        for (SegmentId id : inseg.map().SegmentIds()) {
+            EXPECT_GT(inseg.map().SegmentSurfelCount(id), max_surfels) << "segment " << id.value();
+        }
     }
 }
 
