@@ -2,9 +2,9 @@
 /// Which kernels the BLAS under LibTorch runs the network's matrix products on, for reports.
 ///
 /// OpenBLAS picks its kernels by processor when it loads, unless OPENBLAS_CORETYPE names them.
-/// The choice moves every figure of the network (docs/BENCHMARKS.md, "BLAS kernels": on this
-/// project's AMD EPYC machine its AVX-512 kernels run the products about twice as fast as the
-/// AVX2 ones), so `sgfusion bench` prints it beside them.
+/// The choice moves every figure of the network (docs/BENCHMARKS.md, "The BLAS kernels and the
+/// counted products": on this project's AMD EPYC machine a network update costs about a quarter
+/// less on the AVX-512 kernels than on the AVX2 ones), so `sgfusion bench` prints it beside them.
 
 #include <string>
 
