@@ -114,16 +114,7 @@ void PipelineRunner::WaitIdle() {
 StepResult PipelineRunner::Step(const RgbdFrame& frame) {
     StepResult r = pipe_.Step(frame);
     if (model_ == nullptr) return r;
-    const bool running = !online_.sync && [&] {
-        std::lock_guard<std::mutex> lock(mutex_);
-        return busy_;
-    }();
-    for (const auto& [from, into] : r.graph.merged) {
-        fusion_.Merge(from, into);
-        force_feed_.insert(into);
-        if (running) stale_.insert({from, into});
-    }
-    if (running) stale_.insert(r.graph.removed.begin(), r.graph.removed.end());
+    NoteGraphChanges(r.graph);
     CollectResult();
     StartUpdate();
     return r;
@@ -131,9 +122,20 @@ StepResult PipelineRunner::Step(const RgbdFrame& frame) {
 
 void PipelineRunner::FinishSequence() {
     const graph::GraphUpdate g = pipe_.FinishSequence();
-    if (model_ == nullptr) return;
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (!online_.sync && busy_) stale_.insert(g.removed.begin(), g.removed.end());
+    if (model_ != nullptr) NoteGraphChanges(g);
+}
+
+void PipelineRunner::NoteGraphChanges(const graph::GraphUpdate& g) {
+    const bool running = !online_.sync && [&] {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return busy_;
+    }();
+    for (const auto& [from, into] : g.merged) {
+        fusion_.Merge(from, into);
+        force_feed_.insert(into);
+        if (running) stale_.insert({from, into});
+    }
+    if (running) stale_.insert(g.removed.begin(), g.removed.end());
 }
 
 void PipelineRunner::Finish() {

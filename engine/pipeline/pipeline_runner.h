@@ -104,6 +104,9 @@ public:
 
 private:
     void Worker();
+    /// Fusion and the worker's bookkeeping for a graph change: merged distributions combine;
+    /// segments merged or removed while an update runs make its result stale for them.
+    void NoteGraphChanges(const graph::GraphUpdate& g);
     void WaitIdle();
     /// Merges a finished result, if any. Call with the worker idle or from Step.
     void CollectResult();

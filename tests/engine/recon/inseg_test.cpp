@@ -316,11 +316,6 @@ TEST(InSegTest, TwoPartsOfOneSurfaceMerge) {
     }
 }
 
-// The box is seen in frames 0 and 1 only (its surfels become stable), then the camera looks at
-// the far wall. With fragment_surfels_max above the box faces' stable surfels (a few hundred at
-// 160x120) and below the floor's and walls', the box segments are fragments: at the first check
-// at least fragment_age_frames after their creation they are removed and their surfels become
-// unlabelled, while the floor and walls keep theirs. With the rule off (0) they stay.
 // The segments on the box of RoomCorner (mostly there) -> their stable surfels on the box;
 // key 0: the box's unlabelled stable surfels.
 std::map<std::int64_t, int> BoxSegments(const InSeg& inseg) {
@@ -340,6 +335,11 @@ std::map<std::int64_t, int> BoxSegments(const InSeg& inseg) {
     return labels;
 }
 
+// The box is seen in frames 0 and 1 only (its surfels become stable), then the camera looks at
+// the far wall. With fragment_surfels_max above the box faces' stable surfels (a few hundred at
+// 160x120) and below the floor's and walls', the box segments are fragments: at the first check
+// at least fragment_age_frames after their creation they are removed and their surfels become
+// unlabelled, while the floor and walls keep theirs. With the rule off (0) they stay.
 TEST(InSegTest, SegmentsThatStaySmallAreDroppedAsFragments) {
     const Pose away = LookAt({2.5, 3.5, 1.6}, {0.0, 3.5, 1.2});
     for (int max_surfels : {0, 1500}) {
